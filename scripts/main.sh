@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The main job on a fresh machine: build the FMU, then run the drive-schedule study with
+# the Rust library and through the FMU (FMPy), writing tables, CSV and plots under out/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source scripts/common.sh
+
+step "cargo build --release (packs target/fmu/RegenBlend.fmu)"
+cargo build --release --workspace
+step "boundaries, loss map and drive-schedule study (Rust)"
+mkdir -p out
+target/release/regenblend boundaries --out out
+target/release/regenblend lossmap --out out
+target/release/regenblend study --out out
+step "drive-schedule study through the FMU (FMPy)"
+ensure_venv
+.venv/bin/python examples/run_schedules.py --fmu target/fmu/RegenBlend.fmu --out out

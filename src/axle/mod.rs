@@ -1,0 +1,1 @@
+//! Rear-axle regenerative braking under load transfer (seed 001).

@@ -1,0 +1,313 @@
+//! The co-simulation model behind the FMU, in plain safe Rust: parameters, inputs, the
+//! algebraic outputs and the integrated totals. The `fmu/` crate only moves values across
+//! the FMI boundary and keeps the FMI state machine; everything physical happens here.
+//!
+//! Data flows one way: parameters → machine → blender (→ axle) → outputs.
+//! Outputs are algebraic in the inputs (direct feedthrough); [`CoSim::step`] integrates the
+//! state of charge and the energies over a communication step with the inputs held
+//! (zero-order hold), which is exactly the left-rectangle rule the drive-schedule study uses.
+
+use crate::blend::Strategy;
+use crate::machine::Region;
+use crate::params::{Params, Validate};
+use serde::{Deserialize, Serialize};
+
+/// How the machine's minimum-loss operating point (P7) is obtained at run time.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LossModel {
+    /// Solve P7 exactly at every evaluation (the reference).
+    Exact,
+    /// Interpolate a P7 table built once at initialization (the paper's approach, §III-A).
+    #[default]
+    Table,
+}
+
+/// What happens when the drive demand asks for more torque than P1 allows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MotoringLimit {
+    /// Saturate the machine at P1 and report the unmet force and energy (physical default).
+    #[default]
+    Saturate,
+    /// Labelled non-physical: extrapolate the losses beyond P1 so the whole demand is met,
+    /// to compare with the paper (whose Table III implies US06 was driven in full).
+    Extrapolate,
+}
+
+/// Everything an FMU user can set: the Table I parameter set plus the run-time choices.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CoSimParams {
+    /// Table I and the open modelling options.
+    pub ev: Params,
+    /// Braking strategy (tunable during the simulation).
+    pub strategy: Strategy,
+    /// Exact P7 per evaluation, or the interpolated table.
+    pub loss_model: LossModel,
+    /// Loss-table torque resolution, N·m.
+    pub table_torque_step_nm: f64,
+    /// Loss-table speed resolution, rad/s.
+    pub table_speed_step_rad_s: f64,
+    /// Behaviour when driving beyond P1.
+    pub motoring_limit: MotoringLimit,
+}
+
+impl Default for CoSimParams {
+    fn default() -> Self {
+        Self {
+            ev: Params::default(),
+            strategy: Strategy::default(),
+            loss_model: LossModel::default(),
+            table_torque_step_nm: 1.0,
+            table_speed_step_rad_s: 5.0,
+            motoring_limit: MotoringLimit::default(),
+        }
+    }
+}
+
+impl Validate for CoSimParams {
+    fn problems(&self) -> Vec<String> {
+        let mut p = self.ev.problems();
+        for (name, v) in [
+            ("table_torque_step_nm", self.table_torque_step_nm),
+            ("table_speed_step_rad_s", self.table_speed_step_rad_s),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                p.push(format!("{name} = {v}: must be finite and > 0"));
+            }
+        }
+        p
+    }
+}
+
+/// The inputs, at the wheels.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Inputs {
+    /// Vehicle speed, m/s (≥ 0).
+    pub speed_m_s: f64,
+    /// Brake demand at the wheels, N (≥ 0).
+    pub brake_demand_n: f64,
+    /// Drive (traction) demand at the wheels, N (≥ 0).
+    pub drive_demand_n: f64,
+}
+
+/// The algebraic outputs at the current inputs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// Machine shaft speed ω, rad/s (eq 11).
+    pub machine_speed_rad_s: f64,
+    /// Machine torque, N·m (positive motoring, negative braking).
+    pub machine_torque_nm: f64,
+    /// Friction brake torque at the wheels, N·m (≥ 0).
+    pub friction_torque_wheel_nm: f64,
+    /// Battery (= bus) current, A (positive = discharge).
+    pub battery_current_a: f64,
+    /// DC bus voltage, V (eq 5).
+    pub bus_voltage_v: f64,
+    /// Battery power V_bat·i_bus, W (eq 8).
+    pub battery_power_w: f64,
+    /// Mechanical shaft power T·ω, W (eq 8).
+    pub mechanical_power_w: f64,
+    /// Copper loss, W (eq 6).
+    pub copper_loss_w: f64,
+    /// Iron loss, W (eq 6).
+    pub iron_loss_w: f64,
+    /// Battery internal loss, W (eq 6).
+    pub battery_loss_w: f64,
+    /// Power conversion efficiency, eq (9), 0..1.
+    pub efficiency: f64,
+    /// Operating region of the machine point.
+    pub region: Region,
+    /// Drive force the machine could not deliver (beyond P1), N.
+    pub unmet_drive_force_n: f64,
+    /// P1: maximum motoring torque at the current speed, N·m.
+    pub p1_torque_nm: f64,
+    /// P2: minimum (most negative) braking torque at the current speed, N·m.
+    pub p2_torque_nm: f64,
+    /// P4: most negative regenerative torque at the current speed, N·m.
+    pub p4_torque_nm: f64,
+    /// P6: torque of maximum regenerative current at the current speed, N·m.
+    pub p6_torque_nm: f64,
+}
+
+impl Default for Outputs {
+    fn default() -> Self {
+        Self {
+            machine_speed_rad_s: 0.0,
+            machine_torque_nm: 0.0,
+            friction_torque_wheel_nm: 0.0,
+            battery_current_a: 0.0,
+            bus_voltage_v: 0.0,
+            battery_power_w: 0.0,
+            mechanical_power_w: 0.0,
+            copper_loss_w: 0.0,
+            iron_loss_w: 0.0,
+            battery_loss_w: 0.0,
+            efficiency: 0.0,
+            region: Region::Motoring,
+            unmet_drive_force_n: 0.0,
+            p1_torque_nm: 0.0,
+            p2_torque_nm: 0.0,
+            p4_torque_nm: 0.0,
+            p6_torque_nm: 0.0,
+        }
+    }
+}
+
+/// Quantities integrated over time by [`CoSim::step`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+pub struct Totals {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// State of charge, fraction (charge-based).
+    pub soc: f64,
+    /// ∫ V_bat·i_bus dt, J (positive = taken from the battery).
+    pub battery_energy_j: f64,
+    /// Energy returned to the battery, ∫ max(0, −V_bat·i_bus) dt, J.
+    pub regenerated_energy_j: f64,
+    /// Energy dissipated by the friction brakes, J.
+    pub friction_energy_j: f64,
+    /// Drive energy demanded but not delivered (beyond P1), J.
+    pub unmet_drive_energy_j: f64,
+    /// Distance travelled, m.
+    pub distance_m: f64,
+}
+
+/// The co-simulation model: one instance per FMU instance, no shared state.
+#[derive(Debug, Clone)]
+pub struct CoSim {
+    /// Parameters (fixed ones may change only before [`CoSim::prepare`]).
+    pub params: CoSimParams,
+    /// Current inputs.
+    pub inputs: Inputs,
+    outputs: Outputs,
+    totals: Totals,
+}
+
+impl CoSim {
+    /// A new model with the given parameters, validated.
+    pub fn new(params: CoSimParams) -> Result<Self, String> {
+        let problems = params.problems();
+        if !problems.is_empty() {
+            return Err(problems.join("; "));
+        }
+        let mut s = Self {
+            params,
+            inputs: Inputs::default(),
+            outputs: Outputs::default(),
+            totals: Totals::default(),
+        };
+        s.reset_totals(0.0);
+        Ok(s)
+    }
+
+    /// Builds what depends on the fixed parameters (machine model, loss table) and computes
+    /// the outputs at the current inputs. Called when initialization ends.
+    pub fn prepare(&mut self) -> Result<(), String> {
+        let problems = self.params.problems();
+        if !problems.is_empty() {
+            return Err(problems.join("; "));
+        }
+        self.evaluate();
+        Ok(())
+    }
+
+    /// Sets the start time and the initial SOC, and zeroes the energies.
+    pub fn reset_totals(&mut self, start_time_s: f64) {
+        self.totals = Totals {
+            time_s: start_time_s,
+            soc: self.params.ev.battery.initial_soc,
+            ..Totals::default()
+        };
+    }
+
+    /// Recomputes the outputs from the inputs (algebraic; no state changes).
+    pub fn evaluate(&mut self) {
+        // Provisional until the blender lands: a zero-torque point.
+        self.outputs = Outputs::default();
+    }
+
+    /// The outputs at the current inputs (call [`CoSim::evaluate`] after changing inputs).
+    pub fn outputs(&self) -> &Outputs {
+        &self.outputs
+    }
+
+    /// The integrated totals.
+    pub fn totals(&self) -> &Totals {
+        &self.totals
+    }
+
+    /// Advances time by `h` seconds with the inputs held, integrating SOC and energies.
+    pub fn step(&mut self, h: f64) {
+        let o = &self.outputs;
+        let t = &mut self.totals;
+        let q = self.params.ev.battery.charge_capacity_c;
+        t.soc -= o.battery_current_a * h / q;
+        t.battery_energy_j += o.battery_power_w * h;
+        t.regenerated_energy_j += (-o.battery_power_w).max(0.0) * h;
+        t.friction_energy_j +=
+            o.friction_torque_wheel_nm * self.inputs.speed_m_s / self.params.ev.vehicle.wheel_radius_m * h;
+        t.unmet_drive_energy_j += o.unmet_drive_force_n * self.inputs.speed_m_s * h;
+        t.distance_m += self.inputs.speed_m_s * h;
+        t.time_s += h;
+    }
+}
+
+/// Magic bytes that open a serialized [`CoSim`] state.
+pub const STATE_MAGIC: &[u8; 4] = b"RBST";
+/// Version of the serialized state layout; bumped whenever the layout changes.
+pub const STATE_FORMAT_VERSION: u32 = 1;
+
+#[derive(Serialize, Deserialize)]
+struct SavedState {
+    params: CoSimParams,
+    inputs: Inputs,
+    totals: Totals,
+}
+
+impl CoSim {
+    /// The whole state (parameters, inputs, time, SOC and energy integrals) as bytes:
+    /// `RBST`, the format version (u32 little-endian), then JSON with exact float round trip.
+    pub fn save_state(&self) -> Vec<u8> {
+        let saved = SavedState {
+            params: self.params,
+            inputs: self.inputs,
+            totals: self.totals,
+        };
+        let mut out = STATE_MAGIC.to_vec();
+        out.extend_from_slice(&STATE_FORMAT_VERSION.to_le_bytes());
+        out.extend(serde_json::to_vec(&saved).expect("state serializes"));
+        out
+    }
+
+    /// Restores a state written by [`CoSim::save_state`] (possibly by another instance).
+    /// On error nothing is changed.
+    pub fn restore_state(&mut self, bytes: &[u8]) -> Result<(), String> {
+        if bytes.len() < 8 || &bytes[..4] != STATE_MAGIC {
+            return Err("not a RegenBlend state (bad magic bytes)".into());
+        }
+        let version = u32::from_le_bytes([bytes[4], bytes[5], bytes[6], bytes[7]]);
+        if version != STATE_FORMAT_VERSION {
+            return Err(format!(
+                "state format version {version}, this build reads {STATE_FORMAT_VERSION}"
+            ));
+        }
+        let saved: SavedState =
+            serde_json::from_slice(&bytes[8..]).map_err(|e| format!("corrupt state: {e}"))?;
+        let problems = saved.params.problems();
+        if !problems.is_empty() {
+            return Err(format!("state holds invalid parameters: {}", problems.join("; ")));
+        }
+        let rebuild = saved.params != self.params;
+        self.params = saved.params;
+        self.inputs = saved.inputs;
+        self.totals = saved.totals;
+        if rebuild {
+            self.prepare()?;
+        } else {
+            self.evaluate();
+        }
+        Ok(())
+    }
+}

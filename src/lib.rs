@@ -1,0 +1,14 @@
+//! RegenBlend: steady-state IPM machine losses and regenerative-braking boundaries
+//! (Samba Murthy, Magee & Taylor, seed 000), brake-blending strategies over EPA drive
+//! schedules, and a rear-axle regenerative-braking optimiser (Granstedt & Murdock, seed 001).
+//!
+//! Everything here is plain safe Rust; the FMI 2.0 boundary lives in the `fmu/` crate.
+#![forbid(unsafe_code)]
+
+pub mod axle;
+pub mod blend;
+pub mod cosim;
+pub mod machine;
+pub mod params;
+pub mod schedule;
+pub mod vehicle;

@@ -1,0 +1,19 @@
+//! The steady-state IPM machine system of seed 000 §II (eqs 1–9, Table I).
+
+use serde::{Deserialize, Serialize};
+
+/// Where a torque–speed point lies (seed 000, Fig. 2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Region {
+    /// T ≥ 0 and feasible (zero torque at speed draws iron-loss power, so it counts here).
+    Motoring,
+    /// T < 0 with i_bus ≤ 0: the battery is charged.
+    Regenerative,
+    /// T < 0, i_bus > 0, braking harder than the P6 torque (copper losses dominate).
+    NonRegenerativeLowSpeed,
+    /// T < 0, i_bus > 0, braking softer than the P6 torque (iron losses dominate).
+    NonRegenerativeHighSpeed,
+    /// No currents satisfy eqs (1)–(7) at this point.
+    Infeasible,
+}

@@ -1,0 +1,343 @@
+//! Parameters as data: serde structs whose `Default` is Table I of seed 000
+//! (Samba Murthy, Magee & Taylor), loadable from TOML or JSON.
+//!
+//! Units are SI throughout and every field name carries its unit. Table I quotes
+//! inductances in mH, the battery resistance in mΩ, the energy in kWh, the charge in Ah
+//! and the gear efficiency and state of charge in %; those are converted exactly once,
+//! here, in the `Default` impls (the "edge"), using the named constants below.
+//!
+//! Every modelling choice the papers leave open is a named option with a documented
+//! default (see [`ModelOptions`]); nothing is a hidden constant.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::Path;
+
+/// 1 mH in H.
+pub const MILLI: f64 = 1e-3;
+/// 1 Ah in C.
+pub const AMPERE_HOUR: f64 = 3600.0;
+/// 1 kWh in J.
+pub const KILOWATT_HOUR: f64 = 3.6e6;
+/// 1 mile in m (exact, international mile).
+pub const MILE: f64 = 1609.344;
+/// 1 mph in m/s (exact).
+pub const MPH: f64 = 0.44704;
+
+/// The interior-permanent-magnet machine and its converter limits (seed 000, eqs 1–7, Table I).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MachineParams {
+    /// N, permanent-magnet pole pairs (eq 1).
+    pub pole_pairs: f64,
+    /// R, copper-loss (stator) resistance, Ω (eqs 2, 6).
+    pub copper_resistance_ohm: f64,
+    /// R_i, iron-loss resistance, Ω (eqs 2, 6).
+    pub iron_resistance_ohm: f64,
+    /// L_d, d-axis inductance, H (eqs 1, 2).
+    pub d_inductance_h: f64,
+    /// L_q, q-axis inductance, H (eqs 1, 2).
+    pub q_inductance_h: f64,
+    /// Λ, rotor (permanent-magnet) flux linkage, Wb (eqs 1, 2).
+    pub rotor_flux_wb: f64,
+    /// I_max, limit on the terminal current vector ‖i_dq‖, A (eq 7).
+    pub current_limit_a: f64,
+    /// U_max, limit on the duty-cycle vector ‖u_dq‖, dimensionless (eq 7).
+    pub duty_limit: f64,
+}
+
+impl Default for MachineParams {
+    fn default() -> Self {
+        Self {
+            pole_pairs: 4.0,
+            copper_resistance_ohm: 0.297,
+            iron_resistance_ohm: 240.0,
+            d_inductance_h: 0.5841 * MILLI,
+            q_inductance_h: 0.6039 * MILLI,
+            rotor_flux_wb: 0.235,
+            current_limit_a: 300.0,
+            duty_limit: 0.707,
+        }
+    }
+}
+
+/// The battery: an open-circuit voltage behind an internal resistance (seed 000, eq 5, Table I).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BatteryParams {
+    /// V_bat, open-circuit voltage, V (eq 5).
+    pub open_circuit_voltage_v: f64,
+    /// R_bat, internal resistance, Ω (eqs 5, 6).
+    pub internal_resistance_ohm: f64,
+    /// Energy capacity, J (Table I: 24.72 kWh). Reported only; SOC integrates charge.
+    pub energy_capacity_j: f64,
+    /// Charge capacity, C (Table I: 67.5 Ah). SOC is charge-based: dSOC/dt = −i_bus / Q.
+    pub charge_capacity_c: f64,
+    /// Initial state of charge, fraction 0..1 (Table I: 90 %).
+    pub initial_soc: f64,
+}
+
+impl Default for BatteryParams {
+    fn default() -> Self {
+        Self {
+            open_circuit_voltage_v: 366.3,
+            internal_resistance_ohm: 24.7 * MILLI,
+            energy_capacity_j: 24.72 * KILOWATT_HOUR,
+            charge_capacity_c: 67.5 * AMPERE_HOUR,
+            initial_soc: 0.90,
+        }
+    }
+}
+
+/// The vehicle and its driveline (seed 000, eqs 10–11, Table I).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleParams {
+    /// m_v, vehicle mass, kg.
+    pub mass_kg: f64,
+    /// δ_m, rotating-mass factor, dimensionless (eq 10).
+    pub mass_factor: f64,
+    /// r_w, wheel radius, m (eq 11).
+    pub wheel_radius_m: f64,
+    /// a_f, frontal area, m².
+    pub frontal_area_m2: f64,
+    /// c_d, aerodynamic drag coefficient.
+    pub drag_coefficient: f64,
+    /// c_r, rolling-resistance coefficient.
+    pub rolling_resistance_coefficient: f64,
+    /// ξ_g, fixed gear ratio, machine speed / wheel speed (eq 11).
+    pub gear_ratio: f64,
+    /// η_g, gear efficiency, fraction 0..1 (Table I: 95 %) (eq 11).
+    pub gear_efficiency: f64,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self {
+            mass_kg: 1653.8,
+            mass_factor: 1.04,
+            wheel_radius_m: 0.316,
+            frontal_area_m2: 2.7435,
+            drag_coefficient: 0.26,
+            rolling_resistance_coefficient: 0.0069,
+            gear_ratio: 8.125,
+            gear_efficiency: 0.95,
+        }
+    }
+}
+
+/// How dv/dt is taken from a sampled speed trace in eq (10). The paper does not say.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DerivativeScheme {
+    /// (v[k+1] − v[k−1]) / (t[k+1] − t[k−1]); one-sided at the ends. Default: second-order
+    /// accurate and not biased towards acceleration or deceleration.
+    #[default]
+    Central,
+    /// (v[k+1] − v[k]) / (t[k+1] − t[k]); backward at the last sample.
+    Forward,
+    /// (v[k] − v[k−1]) / (t[k] − t[k−1]); forward at the first sample.
+    Backward,
+}
+
+/// How the gear efficiency η_g enters the wheel-to-machine torque of eq (11) when the wheel
+/// force is negative (braking). When driving, T = r_w F / (ξ η) in every case.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum GearLossWhenBraking {
+    /// Eq (11) as written: T = r_w F / (ξ η) for either sign of F. Default, because it is
+    /// what the paper writes and so what Table III was computed with, as far as we can tell.
+    /// Physically it makes the machine absorb more braking torque than the wheels deliver.
+    #[default]
+    Divide,
+    /// T = r_w F η / ξ when F < 0: the gear loses power on the way back to the machine, as
+    /// physics would have it.
+    Multiply,
+}
+
+/// Modelling choices left open by the papers, each with a documented default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelOptions {
+    /// ρ_a, air density, kg/m³ (eq 10). Default 1.2 (about 20 °C at sea level).
+    pub air_density_kg_m3: f64,
+    /// g, acceleration of gravity, m/s² (eq 10). Default 9.81.
+    pub gravity_m_s2: f64,
+    /// dv/dt scheme for eq (10). Default central difference.
+    pub derivative_scheme: DerivativeScheme,
+    /// Gear efficiency in eq (11) when braking. Default: divide, as eq (11) is written.
+    pub gear_loss_when_braking: GearLossWhenBraking,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        Self {
+            air_density_kg_m3: 1.2,
+            gravity_m_s2: 9.81,
+            derivative_scheme: DerivativeScheme::Central,
+            gear_loss_when_braking: GearLossWhenBraking::Divide,
+        }
+    }
+}
+
+/// The whole electric-vehicle parameter set of seed 000.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Params {
+    pub machine: MachineParams,
+    pub battery: BatteryParams,
+    pub vehicle: VehicleParams,
+    pub options: ModelOptions,
+}
+
+/// A parameter file that could not be used, with the file and the reason.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamError {
+    /// The file (or "<string>") the problem is in.
+    pub source: String,
+    /// What is wrong.
+    pub message: String,
+}
+
+impl fmt::Display for ParamError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.source, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Parameter sets that can check themselves after loading.
+pub trait Validate {
+    /// Every physically meaningless value, as "field = value: reason" messages.
+    fn problems(&self) -> Vec<String>;
+}
+
+fn positive(out: &mut Vec<String>, name: &str, v: f64) {
+    if !(v.is_finite() && v > 0.0) {
+        out.push(format!("{name} = {v}: must be finite and > 0"));
+    }
+}
+
+fn fraction(out: &mut Vec<String>, name: &str, v: f64, lo_open: bool) {
+    let ok = v.is_finite() && v <= 1.0 && if lo_open { v > 0.0 } else { v >= 0.0 };
+    if !ok {
+        let lo = if lo_open { "(0" } else { "[0" };
+        out.push(format!("{name} = {v}: must be in {lo}, 1]"));
+    }
+}
+
+impl Validate for Params {
+    fn problems(&self) -> Vec<String> {
+        let mut p = Vec::new();
+        let m = &self.machine;
+        positive(&mut p, "machine.pole_pairs", m.pole_pairs);
+        positive(&mut p, "machine.copper_resistance_ohm", m.copper_resistance_ohm);
+        positive(&mut p, "machine.iron_resistance_ohm", m.iron_resistance_ohm);
+        positive(&mut p, "machine.d_inductance_h", m.d_inductance_h);
+        positive(&mut p, "machine.q_inductance_h", m.q_inductance_h);
+        positive(&mut p, "machine.rotor_flux_wb", m.rotor_flux_wb);
+        positive(&mut p, "machine.current_limit_a", m.current_limit_a);
+        fraction(&mut p, "machine.duty_limit", m.duty_limit, true);
+        let b = &self.battery;
+        positive(&mut p, "battery.open_circuit_voltage_v", b.open_circuit_voltage_v);
+        positive(&mut p, "battery.internal_resistance_ohm", b.internal_resistance_ohm);
+        positive(&mut p, "battery.energy_capacity_j", b.energy_capacity_j);
+        positive(&mut p, "battery.charge_capacity_c", b.charge_capacity_c);
+        fraction(&mut p, "battery.initial_soc", b.initial_soc, false);
+        let v = &self.vehicle;
+        positive(&mut p, "vehicle.mass_kg", v.mass_kg);
+        positive(&mut p, "vehicle.mass_factor", v.mass_factor);
+        positive(&mut p, "vehicle.wheel_radius_m", v.wheel_radius_m);
+        positive(&mut p, "vehicle.frontal_area_m2", v.frontal_area_m2);
+        positive(&mut p, "vehicle.drag_coefficient", v.drag_coefficient);
+        if !(v.rolling_resistance_coefficient.is_finite() && v.rolling_resistance_coefficient >= 0.0) {
+            p.push(format!(
+                "vehicle.rolling_resistance_coefficient = {}: must be finite and >= 0",
+                v.rolling_resistance_coefficient
+            ));
+        }
+        positive(&mut p, "vehicle.gear_ratio", v.gear_ratio);
+        fraction(&mut p, "vehicle.gear_efficiency", v.gear_efficiency, true);
+        let o = &self.options;
+        positive(&mut p, "options.air_density_kg_m3", o.air_density_kg_m3);
+        positive(&mut p, "options.gravity_m_s2", o.gravity_m_s2);
+        p
+    }
+}
+
+/// Reads a parameter set from TOML or JSON text. `format_hint` is a file name or extension
+/// (".json" selects JSON, anything else TOML). Missing fields take their defaults; unknown
+/// fields and invalid values are errors.
+pub fn from_str<T>(text: &str, format_hint: &str) -> Result<T, ParamError>
+where
+    T: for<'de> Deserialize<'de> + Validate,
+{
+    let err = |message: String| ParamError {
+        source: format_hint.to_string(),
+        message,
+    };
+    let value: T = if format_hint.ends_with(".json") || format_hint == "json" {
+        serde_json::from_str(text).map_err(|e| err(format!("invalid JSON: {e}")))?
+    } else {
+        toml::from_str(text).map_err(|e| err(format!("invalid TOML: {e}")))?
+    };
+    let problems = value.problems();
+    if problems.is_empty() {
+        Ok(value)
+    } else {
+        Err(err(problems.join("; ")))
+    }
+}
+
+/// Reads a parameter file (`.toml` or `.json`), naming the file in every error.
+pub fn load<T>(path: &Path) -> Result<T, ParamError>
+where
+    T: for<'de> Deserialize<'de> + Validate,
+{
+    let name = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| ParamError {
+        source: name.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    from_str(&text, &name)
+}
+
+/// Writes a parameter set as TOML.
+pub fn to_toml<T: Serialize>(value: &T) -> String {
+    toml::to_string_pretty(value).expect("parameter structs always serialize to TOML")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toml_and_json_round_trip_equal_the_defaults() {
+        let p = Params::default();
+        let t: Params = from_str(&to_toml(&p), "p.toml").unwrap();
+        assert_eq!(t, p);
+        let j: Params = from_str(&serde_json::to_string(&p).unwrap(), "p.json").unwrap();
+        assert_eq!(j, p);
+    }
+
+    #[test]
+    fn table_i_units_are_converted_once() {
+        let p = Params::default();
+        assert_eq!(p.machine.d_inductance_h, 0.5841e-3);
+        assert_eq!(p.battery.internal_resistance_ohm, 0.0247);
+        assert_eq!(p.battery.charge_capacity_c, 243_000.0);
+        assert!((p.battery.energy_capacity_j - 88.992e6).abs() < 1e-6);
+    }
+
+    #[test]
+    fn bad_values_and_unknown_fields_are_named() {
+        let e = from_str::<Params>("[machine]\ncurrent_limit_a = -3.0\n", "x.toml").unwrap_err();
+        assert!(e.message.contains("machine.current_limit_a = -3"), "{e}");
+        let e = from_str::<Params>("[machine]\ncurent_limit_a = 3.0\n", "x.toml").unwrap_err();
+        assert!(e.message.contains("curent_limit_a"), "{e}");
+        assert_eq!(e.source, "x.toml");
+        let e = load::<Params>(Path::new("/nonexistent/p.toml")).unwrap_err();
+        assert!(e.to_string().contains("/nonexistent/p.toml: cannot read"), "{e}");
+    }
+}

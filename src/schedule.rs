@@ -1,0 +1,1 @@
+//! EPA drive schedules: reading the files in `schedules/`.
