@@ -7,33 +7,13 @@
 //! state of charge and the energies over a communication step with the inputs held
 //! (zero-order hold), which is exactly the left-rectangle rule the drive-schedule study uses.
 
-use crate::blend::Strategy;
+use crate::blend::{BlendSettings, Blender, Strategy};
 use crate::machine::Region;
 use crate::params::{Params, Validate};
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
-/// How the machine's minimum-loss operating point (P7) is obtained at run time.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum LossModel {
-    /// Solve P7 exactly at every evaluation (the reference).
-    Exact,
-    /// Interpolate a P7 table built once at initialization (the paper's approach, §III-A).
-    #[default]
-    Table,
-}
-
-/// What happens when the drive demand asks for more torque than P1 allows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum MotoringLimit {
-    /// Saturate the machine at P1 and report the unmet force and energy (physical default).
-    #[default]
-    Saturate,
-    /// Labelled non-physical: extrapolate the losses beyond P1 so the whole demand is met,
-    /// to compare with the paper (whose Table III implies US06 was driven in full).
-    Extrapolate,
-}
+pub use crate::blend::{LossModel, MotoringLimit, StrategyIvReading};
 
 /// Everything an FMU user can set: the Table I parameter set plus the run-time choices.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -51,6 +31,8 @@ pub struct CoSimParams {
     pub table_speed_step_rad_s: f64,
     /// Behaviour when driving beyond P1.
     pub motoring_limit: MotoringLimit,
+    /// Which reading of strategy IV applies.
+    pub strategy_iv_reading: StrategyIvReading,
 }
 
 impl Default for CoSimParams {
@@ -62,6 +44,21 @@ impl Default for CoSimParams {
             table_torque_step_nm: 1.0,
             table_speed_step_rad_s: 5.0,
             motoring_limit: MotoringLimit::default(),
+            strategy_iv_reading: StrategyIvReading::default(),
+        }
+    }
+}
+
+impl CoSimParams {
+    /// The blender settings these parameters describe.
+    pub fn blend_settings(&self) -> BlendSettings {
+        BlendSettings {
+            strategy: self.strategy,
+            strategy_iv_reading: self.strategy_iv_reading,
+            motoring_limit: self.motoring_limit,
+            loss_model: self.loss_model,
+            table_torque_step_nm: self.table_torque_step_nm,
+            table_speed_step_rad_s: self.table_speed_step_rad_s,
         }
     }
 }
@@ -183,6 +180,9 @@ pub struct CoSim {
     pub inputs: Inputs,
     outputs: Outputs,
     totals: Totals,
+    /// Built from the fixed parameters by [`CoSim::prepare`]; shared (read-only) between
+    /// clones so that saving an FMU state does not copy the loss map.
+    blender: Option<Arc<Blender>>,
 }
 
 impl CoSim {
@@ -197,6 +197,7 @@ impl CoSim {
             inputs: Inputs::default(),
             outputs: Outputs::default(),
             totals: Totals::default(),
+            blender: None,
         };
         s.reset_totals(0.0);
         Ok(s)
@@ -209,8 +210,22 @@ impl CoSim {
         if !problems.is_empty() {
             return Err(problems.join("; "));
         }
+        let settings = self.params.blend_settings();
+        let reusable = self
+            .blender
+            .as_ref()
+            .is_some_and(|b| b.same_build(&self.params.ev, &settings));
+        if !reusable {
+            let blender = Blender::new(&self.params.ev, settings).map_err(|e| e.to_string())?;
+            self.blender = Some(Arc::new(blender));
+        }
         self.evaluate();
         Ok(())
+    }
+
+    /// Whether [`CoSim::prepare`] has built the model.
+    pub fn is_prepared(&self) -> bool {
+        self.blender.is_some()
     }
 
     /// Sets the start time and the initial SOC, and zeroes the energies.
@@ -222,10 +237,42 @@ impl CoSim {
         };
     }
 
-    /// Recomputes the outputs from the inputs (algebraic; no state changes).
+    /// Recomputes the outputs from the inputs (algebraic; no state changes). Before
+    /// [`CoSim::prepare`] the outputs stay at their defaults.
     pub fn evaluate(&mut self) {
-        // Provisional until the blender lands: a zero-torque point.
-        self.outputs = Outputs::default();
+        let Some(blender) = &self.blender else {
+            self.outputs = Outputs::default();
+            return;
+        };
+        let i = &self.inputs;
+        let r = blender.blend_with(
+            self.params.strategy,
+            self.params.strategy_iv_reading,
+            i.speed_m_s,
+            i.brake_demand_n,
+            i.drive_demand_n,
+        );
+        let pt = &r.point;
+        let [p1, p2, p4, p6] = r.boundaries;
+        self.outputs = Outputs {
+            machine_speed_rad_s: r.machine_speed_rad_s,
+            machine_torque_nm: r.machine_torque_nm,
+            friction_torque_wheel_nm: r.friction_torque_wheel_nm,
+            battery_current_a: pt.bus_current_a,
+            bus_voltage_v: pt.bus_voltage_v,
+            battery_power_w: pt.electrical_power_w,
+            mechanical_power_w: pt.mechanical_power_w,
+            copper_loss_w: pt.copper_loss_w,
+            iron_loss_w: pt.iron_loss_w,
+            battery_loss_w: pt.battery_loss_w,
+            efficiency: pt.efficiency(),
+            region: r.region,
+            unmet_drive_force_n: r.unmet_drive_force_n,
+            p1_torque_nm: p1,
+            p2_torque_nm: p2,
+            p4_torque_nm: p4,
+            p6_torque_nm: p6,
+        };
     }
 
     /// The outputs at the current inputs (call [`CoSim::evaluate`] after changing inputs).
@@ -246,8 +293,9 @@ impl CoSim {
         t.soc -= o.battery_current_a * h / q;
         t.battery_energy_j += o.battery_power_w * h;
         t.regenerated_energy_j += (-o.battery_power_w).max(0.0) * h;
-        t.friction_energy_j +=
-            o.friction_torque_wheel_nm * self.inputs.speed_m_s / self.params.ev.vehicle.wheel_radius_m * h;
+        t.friction_energy_j += o.friction_torque_wheel_nm * self.inputs.speed_m_s
+            / self.params.ev.vehicle.wheel_radius_m
+            * h;
         t.unmet_drive_energy_j += o.unmet_drive_force_n * self.inputs.speed_m_s * h;
         t.distance_m += self.inputs.speed_m_s * h;
         t.time_s += h;
@@ -297,7 +345,10 @@ impl CoSim {
             serde_json::from_slice(&bytes[8..]).map_err(|e| format!("corrupt state: {e}"))?;
         let problems = saved.params.problems();
         if !problems.is_empty() {
-            return Err(format!("state holds invalid parameters: {}", problems.join("; ")));
+            return Err(format!(
+                "state holds invalid parameters: {}",
+                problems.join("; ")
+            ));
         }
         let rebuild = saved.params != self.params;
         self.params = saved.params;

@@ -9,6 +9,8 @@ pub mod axle;
 pub mod blend;
 pub mod cosim;
 pub mod machine;
+pub mod numeric;
 pub mod params;
 pub mod schedule;
+pub mod study;
 pub mod vehicle;

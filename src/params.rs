@@ -232,7 +232,11 @@ impl Validate for Params {
         let mut p = Vec::new();
         let m = &self.machine;
         positive(&mut p, "machine.pole_pairs", m.pole_pairs);
-        positive(&mut p, "machine.copper_resistance_ohm", m.copper_resistance_ohm);
+        positive(
+            &mut p,
+            "machine.copper_resistance_ohm",
+            m.copper_resistance_ohm,
+        );
         positive(&mut p, "machine.iron_resistance_ohm", m.iron_resistance_ohm);
         positive(&mut p, "machine.d_inductance_h", m.d_inductance_h);
         positive(&mut p, "machine.q_inductance_h", m.q_inductance_h);
@@ -240,8 +244,16 @@ impl Validate for Params {
         positive(&mut p, "machine.current_limit_a", m.current_limit_a);
         fraction(&mut p, "machine.duty_limit", m.duty_limit, true);
         let b = &self.battery;
-        positive(&mut p, "battery.open_circuit_voltage_v", b.open_circuit_voltage_v);
-        positive(&mut p, "battery.internal_resistance_ohm", b.internal_resistance_ohm);
+        positive(
+            &mut p,
+            "battery.open_circuit_voltage_v",
+            b.open_circuit_voltage_v,
+        );
+        positive(
+            &mut p,
+            "battery.internal_resistance_ohm",
+            b.internal_resistance_ohm,
+        );
         positive(&mut p, "battery.energy_capacity_j", b.energy_capacity_j);
         positive(&mut p, "battery.charge_capacity_c", b.charge_capacity_c);
         fraction(&mut p, "battery.initial_soc", b.initial_soc, false);
@@ -251,7 +263,9 @@ impl Validate for Params {
         positive(&mut p, "vehicle.wheel_radius_m", v.wheel_radius_m);
         positive(&mut p, "vehicle.frontal_area_m2", v.frontal_area_m2);
         positive(&mut p, "vehicle.drag_coefficient", v.drag_coefficient);
-        if !(v.rolling_resistance_coefficient.is_finite() && v.rolling_resistance_coefficient >= 0.0) {
+        if !(v.rolling_resistance_coefficient.is_finite()
+            && v.rolling_resistance_coefficient >= 0.0)
+        {
             p.push(format!(
                 "vehicle.rolling_resistance_coefficient = {}: must be finite and >= 0",
                 v.rolling_resistance_coefficient
@@ -338,6 +352,9 @@ mod tests {
         assert!(e.message.contains("curent_limit_a"), "{e}");
         assert_eq!(e.source, "x.toml");
         let e = load::<Params>(Path::new("/nonexistent/p.toml")).unwrap_err();
-        assert!(e.to_string().contains("/nonexistent/p.toml: cannot read"), "{e}");
+        assert!(
+            e.to_string().contains("/nonexistent/p.toml: cannot read"),
+            "{e}"
+        );
     }
 }

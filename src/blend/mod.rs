@@ -41,3 +41,26 @@ impl Strategy {
         }
     }
 }
+
+/// Which reading of strategy IV's low-speed shift applies. Seed 000 says the shift
+/// "applies to all operating points located below the maximum regenerative current curve;
+/// this includes all points in the non-regenerative braking region, as well as some points
+/// in the regenerative braking region", while its Fig. 4 bullets and Table II speak only of
+/// low-speed non-regenerative points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum StrategyIvReading {
+    /// Shift only points in the low-speed non-regenerative region to P6 (Table II and the
+    /// Fig. 4 bullets). Default: it is the definition the paper tabulates and lists, and
+    /// keeps IV distinct from the optimal strategy, which the other reading equals.
+    #[default]
+    RegionOnly,
+    /// Shift every braking point below the P6 curve to P6 (the sentence under Table II).
+    BelowP6,
+}
+
+mod blender;
+
+pub use blender::{
+    BlendError, BlendResult, BlendSettings, Blender, BoundaryTable, LossModel, MotoringLimit,
+};

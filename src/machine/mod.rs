@@ -17,3 +17,16 @@ pub enum Region {
     /// No currents satisfy eqs (1)–(7) at this point.
     Infeasible,
 }
+
+mod boundaries;
+mod loss_map;
+mod min_loss;
+mod model;
+
+pub use boundaries::{
+    boundaries_at, boundary_curves, classify, max_speed, speed_is_feasible, torque_range,
+    BoundaryCurves, SpeedBoundaries,
+};
+pub use loss_map::{LossMap, LossMapError, LossMapPoint};
+pub use min_loss::min_loss;
+pub use model::{efficiency, Infeasibility, Machine, OperatingPoint};

@@ -1,0 +1,448 @@
+//! The blender: given speed and the wheel demands, choose the machine torque, give the rest
+//! of the braking to the friction brakes, and report the machine's electrical state.
+//!
+//! Data flows one way: parameters → [`Machine`] (exact P7 or its [`LossMap`]) and the
+//! [`BoundaryTable`] → [`Blender::blend`] → [`BlendResult`].
+
+use super::{Strategy, StrategyIvReading};
+use crate::machine::{
+    boundaries_at, classify, min_loss, LossMap, LossMapError, LossMapPoint, Machine, Region,
+};
+use crate::numeric::brent_min;
+use crate::params::{ModelOptions, Params, VehicleParams};
+use crate::vehicle::{
+    machine_speed_rad_s, machine_torque_for_wheel_force, wheel_force_for_machine_torque,
+};
+use serde::{Deserialize, Serialize};
+
+/// What happens when the drive demand asks for more torque than P1 allows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum MotoringLimit {
+    /// Saturate the machine at P1 and report the unmet force and energy (physical default).
+    #[default]
+    Saturate,
+    /// Labelled non-physical: deliver the whole demand, with losses extrapolated beyond P1
+    /// (held at the values on the capability boundary of that speed), to compare with the
+    /// paper (whose Table III implies US06 was driven in full).
+    Extrapolate,
+}
+
+/// How the machine's minimum-loss point (P7) is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum LossModel {
+    /// Solve P7 exactly at every evaluation (the reference).
+    Exact,
+    /// Interpolate a P7 table built once (the paper's approach, §III-A).
+    #[default]
+    Table,
+}
+
+/// The blender's settings.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BlendSettings {
+    /// Braking strategy.
+    pub strategy: Strategy,
+    /// Which reading of strategy IV's low-speed shift applies.
+    pub strategy_iv_reading: StrategyIvReading,
+    /// Behaviour when driving beyond P1.
+    pub motoring_limit: MotoringLimit,
+    /// Exact P7 per evaluation, or the interpolated table.
+    pub loss_model: LossModel,
+    /// Loss-table torque resolution, N·m.
+    pub table_torque_step_nm: f64,
+    /// Loss-table and boundary-table speed resolution, rad/s.
+    pub table_speed_step_rad_s: f64,
+}
+
+impl Default for BlendSettings {
+    fn default() -> Self {
+        Self {
+            strategy: Strategy::default(),
+            strategy_iv_reading: StrategyIvReading::default(),
+            motoring_limit: MotoringLimit::default(),
+            loss_model: LossModel::default(),
+            table_torque_step_nm: 1.0,
+            table_speed_step_rad_s: 5.0,
+        }
+    }
+}
+
+/// P1, P2, P4, P6 tabulated against speed and interpolated linearly: the boundaries an
+/// engineer sees at the current speed, and the P6 torque that strategies III, IV and the
+/// region classification need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BoundaryTable {
+    speed_step: f64,
+    max_speed: f64,
+    /// Per speed node: [P1, P2, P4, P6], N·m (P4 = P6 = P5 where no point regenerates).
+    rows: Vec<[f64; 4]>,
+}
+
+impl BoundaryTable {
+    /// Solves P1–P6 every `speed_step` rad/s up to `max_speed`.
+    pub fn build(machine: &Machine, max_speed: f64, speed_step: f64) -> Self {
+        let n = (max_speed / speed_step).ceil() as usize + 1;
+        let rows = (0..n)
+            .map(|j| {
+                let w = (j as f64 * speed_step).min(max_speed * (1.0 - 1e-9));
+                let b = boundaries_at(machine, w);
+                let p1 = b.p1_max_motoring_nm.unwrap_or(0.0);
+                let p2 = b.p2_min_braking_nm.unwrap_or(0.0);
+                let p6 = b.p6_max_regen_current_nm.unwrap_or(0.0);
+                [p1, p2, b.p4_min_regen_nm.unwrap_or(p6), p6]
+            })
+            .collect();
+        Self {
+            speed_step,
+            max_speed,
+            rows,
+        }
+    }
+
+    /// [P1, P2, P4, P6] at `speed`, N·m, linearly interpolated; zeros beyond max speed.
+    pub fn at(&self, speed: f64) -> [f64; 4] {
+        if !(speed >= 0.0 && speed <= self.max_speed) {
+            return [0.0; 4];
+        }
+        let s = speed / self.speed_step;
+        let j = (s.floor() as usize).min(self.rows.len().saturating_sub(2));
+        let w0 = j as f64 * self.speed_step;
+        let w1 = ((j + 1) as f64 * self.speed_step).min(self.max_speed);
+        let f = if w1 > w0 {
+            ((speed - w0) / (w1 - w0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let (a, b) = (self.rows[j], self.rows[(j + 1).min(self.rows.len() - 1)]);
+        std::array::from_fn(|k| a[k] + f * (b[k] - a[k]))
+    }
+
+    /// The highest feasible speed, rad/s.
+    pub fn max_speed(&self) -> f64 {
+        self.max_speed
+    }
+}
+
+/// The outcome of one blend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BlendResult {
+    /// ω, rad/s.
+    pub machine_speed_rad_s: f64,
+    /// The machine torque the wheel demand asks for, before the strategy (eq 11), N·m.
+    pub requested_torque_nm: f64,
+    /// The machine torque used, N·m.
+    pub machine_torque_nm: f64,
+    /// Friction brake torque at the wheels, N·m (≥ 0).
+    pub friction_torque_wheel_nm: f64,
+    /// Force the machine exerts at the wheels (eq 11 inverted), N (negative when braking).
+    pub machine_wheel_force_n: f64,
+    /// Drive force demanded but not delivered (beyond P1), N.
+    pub unmet_drive_force_n: f64,
+    /// The machine's electrical state at (T, ω).
+    pub point: LossMapPoint,
+    /// Region of the requested point and of the point used.
+    pub requested_region: Region,
+    pub region: Region,
+    /// P1, P2, P4, P6 at this speed, N·m.
+    pub boundaries: [f64; 4],
+}
+
+/// Why a blender cannot be built.
+pub type BlendError = LossMapError;
+
+/// The machine, its boundaries and (in table mode) its loss map, ready to blend.
+#[derive(Debug, Clone)]
+pub struct Blender {
+    machine: Machine,
+    vehicle: VehicleParams,
+    options: ModelOptions,
+    settings: BlendSettings,
+    boundaries: BoundaryTable,
+    loss_map: Option<LossMap>,
+}
+
+impl Blender {
+    /// Builds the boundary table and, in table mode, the loss map.
+    pub fn new(params: &Params, settings: BlendSettings) -> Result<Self, BlendError> {
+        let machine = Machine::new(params.machine, params.battery);
+        let loss_map = match settings.loss_model {
+            LossModel::Table => Some(LossMap::build(
+                &machine,
+                settings.table_torque_step_nm,
+                settings.table_speed_step_rad_s,
+            )?),
+            LossModel::Exact => None,
+        };
+        let step = settings.table_speed_step_rad_s;
+        if !(step.is_finite() && step > 0.0) {
+            return Err(LossMapError::BadResolution {
+                name: "speed step",
+                value: step,
+            });
+        }
+        let max_speed = match &loss_map {
+            Some(map) => map.max_speed_rad_s(),
+            None => crate::machine::max_speed(&machine),
+        };
+        Ok(Self {
+            boundaries: BoundaryTable::build(&machine, max_speed, step),
+            machine,
+            vehicle: params.vehicle,
+            options: params.options,
+            settings,
+            loss_map,
+        })
+    }
+
+    /// Whether this blender was built from the same fixed data (everything but the
+    /// strategy, which is chosen per call).
+    pub fn same_build(&self, params: &Params, settings: &BlendSettings) -> bool {
+        let strip = |s: &BlendSettings| BlendSettings {
+            strategy: Strategy::default(),
+            strategy_iv_reading: StrategyIvReading::default(),
+            ..*s
+        };
+        self.machine == Machine::new(params.machine, params.battery)
+            && self.vehicle == params.vehicle
+            && self.options == params.options
+            && strip(&self.settings) == strip(settings)
+    }
+
+    /// The settings in force.
+    pub fn settings(&self) -> &BlendSettings {
+        &self.settings
+    }
+
+    /// Changes the strategy (tunable: needs no rebuild).
+    pub fn set_strategy(&mut self, strategy: Strategy, reading: StrategyIvReading) {
+        self.settings.strategy = strategy;
+        self.settings.strategy_iv_reading = reading;
+    }
+
+    /// The vehicle parameters.
+    pub fn vehicle(&self) -> &VehicleParams {
+        &self.vehicle
+    }
+
+    /// The machine model.
+    pub fn machine(&self) -> &Machine {
+        &self.machine
+    }
+
+    /// The boundary table.
+    pub fn boundary_table(&self) -> &BoundaryTable {
+        &self.boundaries
+    }
+
+    /// The loss map (table mode only).
+    pub fn loss_map(&self) -> Option<&LossMap> {
+        self.loss_map.as_ref()
+    }
+
+    /// The minimum-loss electrical state at (T, ω), exact or interpolated per the settings.
+    pub fn losses(&self, torque_nm: f64, speed_rad_s: f64) -> Option<LossMapPoint> {
+        match &self.loss_map {
+            Some(map) => map.lookup(torque_nm, speed_rad_s),
+            None => min_loss(&self.machine, torque_nm, speed_rad_s)
+                .map(|op| LossMapPoint::from_exact(&op)),
+        }
+    }
+
+    /// The feasible torque range at ω, consistent with [`Blender::losses`]: the table's
+    /// interpolated column limits in table mode, the exact limits otherwise.
+    fn capability(&self, speed_rad_s: f64) -> Option<(f64, f64)> {
+        match &self.loss_map {
+            Some(map) => map.torque_range(speed_rad_s),
+            None => crate::machine::torque_range(&self.machine, speed_rad_s),
+        }
+    }
+
+    /// Losses beyond the capability boundary (the labelled extrapolation option only).
+    fn losses_extrapolated(&self, torque_nm: f64, speed_rad_s: f64) -> LossMapPoint {
+        if let Some(map) = &self.loss_map {
+            return map.lookup_extrapolated(torque_nm, speed_rad_s);
+        }
+        // Exact mode: the losses at the nearest feasible torque, with the shaft power of T.
+        let [p1, p2, _, _] = self.boundaries.at(speed_rad_s);
+        let t_edge = torque_nm.clamp(p2, p1);
+        let edge = self
+            .losses(t_edge, speed_rad_s)
+            .unwrap_or_else(|| self.zero_point(torque_nm, speed_rad_s));
+        let p_m = torque_nm * speed_rad_s;
+        let terminal = p_m + edge.copper_loss_w + edge.iron_loss_w;
+        let b = &self.machine.battery;
+        let i_bus = self
+            .machine
+            .bus_current(terminal)
+            .unwrap_or(edge.bus_current_a);
+        LossMapPoint {
+            torque_nm,
+            mechanical_power_w: p_m,
+            bus_current_a: i_bus,
+            bus_voltage_v: b.open_circuit_voltage_v - b.internal_resistance_ohm * i_bus,
+            battery_loss_w: b.internal_resistance_ohm * i_bus * i_bus,
+            electrical_power_w: b.open_circuit_voltage_v * i_bus,
+            ..edge
+        }
+    }
+
+    /// A zero-current point (standstill or beyond the maximum speed, where nothing runs).
+    fn zero_point(&self, torque_nm: f64, speed_rad_s: f64) -> LossMapPoint {
+        LossMapPoint {
+            torque_nm,
+            speed_rad_s,
+            bus_current_a: 0.0,
+            bus_voltage_v: self.machine.battery.open_circuit_voltage_v,
+            copper_loss_w: 0.0,
+            iron_loss_w: 0.0,
+            battery_loss_w: 0.0,
+            electrical_power_w: 0.0,
+            mechanical_power_w: torque_nm * speed_rad_s,
+        }
+    }
+
+    /// The region of (T, ω) given its state (None = infeasible) and P6 at ω.
+    fn region_of(&self, torque_nm: f64, point: Option<&LossMapPoint>, p6: f64) -> Region {
+        classify(torque_nm, point.map(|p| p.bus_current_a), Some(p6))
+    }
+
+    /// The braking torque in [t_lo, 0] of least bus current (the optimal strategy).
+    fn least_current_torque(&self, t_lo: f64, speed: f64) -> f64 {
+        if t_lo >= 0.0 {
+            return 0.0;
+        }
+        let current = |t: f64| {
+            self.losses(t, speed)
+                .map_or(f64::INFINITY, |p| p.bus_current_a)
+        };
+        let (mut best_t, mut best_i) = brent_min(current, t_lo, 0.0, 1e-6, 100);
+        for t in [t_lo, 0.0] {
+            let i = current(t);
+            if i < best_i {
+                (best_t, best_i) = (t, i);
+            }
+        }
+        best_t
+    }
+
+    /// Splits the wheel demands at vehicle speed `speed_m_s` (all forces ≥ 0, N). A drive
+    /// and a brake demand given together are netted: the machine sees their difference.
+    pub fn blend(&self, speed_m_s: f64, brake_demand_n: f64, drive_demand_n: f64) -> BlendResult {
+        let s = &self.settings;
+        self.blend_with(
+            s.strategy,
+            s.strategy_iv_reading,
+            speed_m_s,
+            brake_demand_n,
+            drive_demand_n,
+        )
+    }
+
+    /// As [`Blender::blend`] with a strategy given per call (the strategy needs no rebuild).
+    pub fn blend_with(
+        &self,
+        strategy: Strategy,
+        reading: StrategyIvReading,
+        speed_m_s: f64,
+        brake_demand_n: f64,
+        drive_demand_n: f64,
+    ) -> BlendResult {
+        let w = machine_speed_rad_s(&self.vehicle, speed_m_s);
+        let net_force = drive_demand_n - brake_demand_n;
+        let t_req = machine_torque_for_wheel_force(&self.vehicle, &self.options, net_force);
+        let bounds = self.boundaries.at(w);
+        let [p1, p2, _, p6] = bounds;
+        let beyond_max_speed = w > self.boundaries.max_speed();
+        let requested_point = self.losses(t_req, w);
+        let requested_region = self.region_of(t_req, requested_point.as_ref(), p6);
+
+        let mut unmet = 0.0;
+        let extrapolating = self.settings.motoring_limit == MotoringLimit::Extrapolate;
+        let t_e = if beyond_max_speed {
+            0.0
+        } else if t_req >= 0.0 {
+            match self.settings.motoring_limit {
+                MotoringLimit::Saturate if t_req > p1 => {
+                    unmet = net_force
+                        - wheel_force_for_machine_torque(&self.vehicle, &self.options, p1);
+                    p1
+                }
+                _ => t_req,
+            }
+        } else {
+            // Braking: electric torque in [max(T_req, P2), 0].
+            let t_cap = t_req.max(p2);
+            let cap_region = if t_cap == t_req {
+                requested_region
+            } else {
+                self.region_of(t_cap, self.losses(t_cap, w).as_ref(), p6)
+            };
+            match strategy {
+                Strategy::FrictionOnly => 0.0,
+                Strategy::ElectricAsRequested => t_cap,
+                Strategy::ShiftBoth => match cap_region {
+                    Region::NonRegenerativeLowSpeed => p6.max(t_cap),
+                    Region::NonRegenerativeHighSpeed => 0.0,
+                    _ => t_cap,
+                },
+                Strategy::ShiftLowSpeed => match (reading, cap_region) {
+                    (StrategyIvReading::RegionOnly, Region::NonRegenerativeLowSpeed) => {
+                        p6.max(t_cap)
+                    }
+                    (StrategyIvReading::BelowP6, _) if t_cap < p6 => p6,
+                    _ => t_cap,
+                },
+                Strategy::Optimal => self.least_current_torque(t_cap, w),
+            }
+        };
+
+        let mut t_e = t_e;
+        let point = if beyond_max_speed || w == 0.0 && t_e == 0.0 {
+            self.zero_point(t_e, w)
+        } else {
+            match self.losses(t_e, w) {
+                Some(p) => p,
+                None if extrapolating && t_e == t_req => self.losses_extrapolated(t_e, w),
+                None => {
+                    // The tabulated P1/P2 are interpolated in speed and can sit just
+                    // outside the true limit; fall back onto the capability boundary.
+                    let (lo, hi) = self.capability(w).unwrap_or((0.0, 0.0));
+                    t_e = t_e.clamp(lo, hi);
+                    if t_req > 0.0 && t_e < t_req {
+                        unmet = net_force
+                            - wheel_force_for_machine_torque(&self.vehicle, &self.options, t_e);
+                    }
+                    self.losses(t_e, w)
+                        .unwrap_or_else(|| self.zero_point(t_e, w))
+                }
+            }
+        };
+        let region = if beyond_max_speed {
+            Region::Infeasible
+        } else {
+            self.region_of(t_e, Some(&point), p6)
+        };
+        let machine_force = wheel_force_for_machine_torque(&self.vehicle, &self.options, t_e);
+        // Friction supplies whatever braking the machine does not, at the wheels.
+        let friction_force = if net_force < 0.0 {
+            (machine_force - net_force).max(0.0)
+        } else {
+            0.0
+        };
+        BlendResult {
+            machine_speed_rad_s: w,
+            requested_torque_nm: t_req,
+            machine_torque_nm: t_e,
+            friction_torque_wheel_nm: friction_force * self.vehicle.wheel_radius_m,
+            machine_wheel_force_n: machine_force,
+            unmet_drive_force_n: unmet.max(0.0),
+            point,
+            requested_region,
+            region,
+            boundaries: bounds,
+        }
+    }
+}

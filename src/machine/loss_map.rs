@@ -1,0 +1,289 @@
+//! The minimum-loss map: P7 solved on a torque–speed grid, with bilinear interpolation, for
+//! use where an exact solve per call costs too much (seed 000 §III-A: "a lookup table
+//! populated with system loss values on a discrete grid of torque and speed points").
+//!
+//! Each node stores the terminal power T ω + W_copper + W_iron and the two machine losses
+//! of P7 at that node; the bus current then follows exactly from eq (5), so the power
+//! balance P_e = T ω + losses holds for interpolated points as it does for exact ones.
+//! Nodes outside the capability region take the values at the capability boundary of
+//! their speed column, so cells that straddle the boundary interpolate towards it instead
+//! of towards nothing; whether a query point is feasible is decided by the per-column
+//! torque limits, interpolated in speed.
+
+use super::boundaries::{max_speed, torque_range};
+use super::min_loss::min_loss;
+use super::model::{efficiency, Machine, OperatingPoint};
+use std::fmt;
+
+/// An interpolated operating point: the electrical quantities of eqs (4)–(9).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LossMapPoint {
+    /// T, N·m and ω, rad/s.
+    pub torque_nm: f64,
+    pub speed_rad_s: f64,
+    /// i_bus, A (positive = discharge).
+    pub bus_current_a: f64,
+    /// v_bus, V.
+    pub bus_voltage_v: f64,
+    /// W_copper, W_iron, W_battery, W.
+    pub copper_loss_w: f64,
+    pub iron_loss_w: f64,
+    pub battery_loss_w: f64,
+    /// P_e = V_bat i_bus and P_m = T ω, W.
+    pub electrical_power_w: f64,
+    pub mechanical_power_w: f64,
+}
+
+impl LossMapPoint {
+    /// Eq (9).
+    pub fn efficiency(&self) -> f64 {
+        efficiency(self.mechanical_power_w, self.electrical_power_w)
+    }
+
+    /// From an exact P7 operating point.
+    pub fn from_exact(op: &OperatingPoint) -> Self {
+        Self {
+            torque_nm: op.torque_nm,
+            speed_rad_s: op.speed_rad_s,
+            bus_current_a: op.bus_current_a,
+            bus_voltage_v: op.bus_voltage_v,
+            copper_loss_w: op.copper_loss_w,
+            iron_loss_w: op.iron_loss_w,
+            battery_loss_w: op.battery_loss_w,
+            electrical_power_w: op.electrical_power_w,
+            mechanical_power_w: op.mechanical_power_w,
+        }
+    }
+}
+
+/// Why a loss map cannot be built.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LossMapError {
+    /// A resolution that is not finite and positive.
+    BadResolution { name: &'static str, value: f64 },
+    /// The grid would be unreasonably large.
+    TooLarge { nodes: usize },
+    /// No feasible point at zero speed: the parameters describe no usable machine.
+    NoCapability,
+}
+
+impl fmt::Display for LossMapError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            LossMapError::BadResolution { name, value } => {
+                write!(f, "loss map {name} = {value}: must be finite and > 0")
+            }
+            LossMapError::TooLarge { nodes } => {
+                write!(f, "loss map of {nodes} nodes exceeds the limit of {MAX_NODES}; coarsen the resolution")
+            }
+            LossMapError::NoCapability => write!(f, "no torque is feasible at zero speed"),
+        }
+    }
+}
+
+impl std::error::Error for LossMapError {}
+
+/// Upper limit on grid nodes (about 1 GB of table at 3 × f64 per node would be absurd).
+pub const MAX_NODES: usize = 20_000_000;
+
+/// The minimum-loss map on a regular (T, ω) grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LossMap {
+    machine: Machine,
+    torque_step: f64,
+    speed_step: f64,
+    torque_min: f64,
+    n_torque: usize,
+    n_speed: usize,
+    max_speed: f64,
+    /// Per speed column: feasible torque range (lo, hi).
+    column_range: Vec<(f64, f64)>,
+    /// Per node (speed-major): terminal power, copper loss, iron loss.
+    nodes: Vec<[f64; 3]>,
+}
+
+impl LossMap {
+    /// Solves P7 at every node of a grid with the given torque and speed resolution,
+    /// covering the whole capability region.
+    pub fn build(
+        machine: &Machine,
+        torque_step_nm: f64,
+        speed_step_rad_s: f64,
+    ) -> Result<Self, LossMapError> {
+        for (name, value) in [
+            ("torque step", torque_step_nm),
+            ("speed step", speed_step_rad_s),
+        ] {
+            if !(value.is_finite() && value > 0.0) {
+                return Err(LossMapError::BadResolution { name, value });
+            }
+        }
+        let w_max = max_speed(machine);
+        if !w_max.is_finite() {
+            return Err(LossMapError::NoCapability);
+        }
+        let tb = machine.torque_bound();
+        let n_speed = (w_max / speed_step_rad_s).ceil() as usize + 1;
+        let k_lo = (-tb / torque_step_nm).floor();
+        let n_torque = ((tb / torque_step_nm).ceil() - k_lo) as usize + 1;
+        let nodes_total = n_speed.saturating_mul(n_torque);
+        if nodes_total > MAX_NODES {
+            return Err(LossMapError::TooLarge { nodes: nodes_total });
+        }
+        let torque_min = k_lo * torque_step_nm;
+        let mut column_range = Vec::with_capacity(n_speed);
+        let mut nodes = Vec::with_capacity(nodes_total);
+        for j in 0..n_speed {
+            // The last column sits just inside the maximum speed.
+            let w = (j as f64 * speed_step_rad_s).min(w_max * (1.0 - 1e-9));
+            let (lo, hi) = torque_range(machine, w).ok_or(LossMapError::NoCapability)?;
+            column_range.push((lo, hi));
+            let node = |t: f64| {
+                min_loss(machine, t, w)
+                    .map(|op| [op.terminal_power(), op.copper_loss_w, op.iron_loss_w])
+            };
+            let at_lo = node(lo).ok_or(LossMapError::NoCapability)?;
+            let at_hi = node(hi).ok_or(LossMapError::NoCapability)?;
+            for i in 0..n_torque {
+                let t = torque_min + i as f64 * torque_step_nm;
+                let value = if t <= lo {
+                    at_lo
+                } else if t >= hi {
+                    at_hi
+                } else {
+                    // Inside the range P7 is feasible up to the solver's boundary tolerance.
+                    node(t).unwrap_or(if t - lo < hi - t { at_lo } else { at_hi })
+                };
+                nodes.push(value);
+            }
+        }
+        Ok(Self {
+            machine: *machine,
+            torque_step: torque_step_nm,
+            speed_step: speed_step_rad_s,
+            torque_min,
+            n_torque,
+            n_speed,
+            max_speed: w_max,
+            column_range,
+            nodes,
+        })
+    }
+
+    /// Grid shape (torque nodes, speed nodes).
+    pub fn shape(&self) -> (usize, usize) {
+        (self.n_torque, self.n_speed)
+    }
+
+    /// Memory held by the table, bytes.
+    pub fn memory_bytes(&self) -> usize {
+        self.nodes.len() * std::mem::size_of::<[f64; 3]>() + self.column_range.len() * 16
+    }
+
+    /// The highest feasible speed, rad/s.
+    pub fn max_speed_rad_s(&self) -> f64 {
+        self.max_speed
+    }
+
+    /// Locates ω: column index and weight of the next column.
+    #[inline]
+    fn speed_cell(&self, speed: f64) -> (usize, f64) {
+        let s = (speed / self.speed_step).max(0.0);
+        let j = (s.floor() as usize).min(self.n_speed - 2);
+        let w0 = j as f64 * self.speed_step;
+        let w1 = ((j + 1) as f64 * self.speed_step).min(self.max_speed);
+        let f = if w1 > w0 {
+            ((speed - w0) / (w1 - w0)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (j, f)
+    }
+
+    /// The feasible torque range at `speed`, interpolated between columns; None beyond
+    /// the maximum speed or below zero.
+    pub fn torque_range(&self, speed_rad_s: f64) -> Option<(f64, f64)> {
+        if !(speed_rad_s >= 0.0 && speed_rad_s <= self.max_speed) {
+            return None;
+        }
+        let (j, f) = self.speed_cell(speed_rad_s);
+        let (a, b) = (self.column_range[j], self.column_range[j + 1]);
+        Some((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)))
+    }
+
+    /// Bilinear interpolation of the node values at (T, ω), ignoring feasibility.
+    #[inline]
+    fn interpolate(&self, torque: f64, speed: f64) -> [f64; 3] {
+        let (j, fw) = self.speed_cell(speed);
+        let s =
+            ((torque - self.torque_min) / self.torque_step).clamp(0.0, (self.n_torque - 1) as f64);
+        let i = (s.floor() as usize).min(self.n_torque - 2);
+        let ft = s - i as f64;
+        let at = |jj: usize, ii: usize| &self.nodes[jj * self.n_torque + ii];
+        let (a, b, c, d) = (at(j, i), at(j, i + 1), at(j + 1, i), at(j + 1, i + 1));
+        let mut out = [0.0; 3];
+        for k in 0..3 {
+            let lo = a[k] + ft * (b[k] - a[k]);
+            let hi = c[k] + ft * (d[k] - c[k]);
+            out[k] = lo + fw * (hi - lo);
+        }
+        out
+    }
+
+    /// The interpolated minimum-loss point at (T, ω); None outside the capability region.
+    pub fn lookup(&self, torque_nm: f64, speed_rad_s: f64) -> Option<LossMapPoint> {
+        let (lo, hi) = self.torque_range(speed_rad_s)?;
+        if !(torque_nm >= lo && torque_nm <= hi) {
+            return None;
+        }
+        Some(self.point_from_nodes(torque_nm, speed_rad_s))
+    }
+
+    /// As [`LossMap::lookup`] but extrapolating the losses beyond the torque limits
+    /// (labelled non-physical; used only for the explicit extrapolation option). The
+    /// losses are held at the boundary values of the column and the shaft power follows T.
+    pub fn lookup_extrapolated(&self, torque_nm: f64, speed_rad_s: f64) -> LossMapPoint {
+        self.point_from_nodes(torque_nm, speed_rad_s.clamp(0.0, self.max_speed))
+    }
+
+    fn point_from_nodes(&self, torque_nm: f64, speed_rad_s: f64) -> LossMapPoint {
+        let [_, cu, fe] = self.interpolate(torque_nm, speed_rad_s);
+        // Terminal power from its parts, so the power balance is exact by construction.
+        let p_m = torque_nm * speed_rad_s;
+        let terminal = p_m + cu + fe;
+        let b = &self.machine.battery;
+        let i_bus = self
+            .machine
+            .bus_current(terminal)
+            .unwrap_or(b.open_circuit_voltage_v / (2.0 * b.internal_resistance_ohm));
+        LossMapPoint {
+            torque_nm,
+            speed_rad_s,
+            bus_current_a: i_bus,
+            bus_voltage_v: b.open_circuit_voltage_v - b.internal_resistance_ohm * i_bus,
+            copper_loss_w: cu,
+            iron_loss_w: fe,
+            battery_loss_w: b.internal_resistance_ohm * i_bus * i_bus,
+            electrical_power_w: b.open_circuit_voltage_v * i_bus,
+            mechanical_power_w: p_m,
+        }
+    }
+
+    /// The node grid as rows (T, ω, P7 point or None where infeasible), for CSV output.
+    pub fn grid_points(&self) -> impl Iterator<Item = (f64, f64, Option<LossMapPoint>)> + '_ {
+        (0..self.n_speed).flat_map(move |j| {
+            let w = (j as f64 * self.speed_step).min(self.max_speed * (1.0 - 1e-9));
+            (0..self.n_torque).map(move |i| {
+                let t = self.torque_min + i as f64 * self.torque_step;
+                (t, w, self.lookup(t, w))
+            })
+        })
+    }
+}
+
+impl OperatingPoint {
+    /// v_d i_d + v_q i_q = T ω + W_copper + W_iron, W: the power into the terminals.
+    pub fn terminal_power(&self) -> f64 {
+        self.mechanical_power_w + self.copper_loss_w + self.iron_loss_w
+    }
+}

@@ -1,0 +1,182 @@
+//! Minimum-loss operation, problem P7 of seed 000 §II-B.
+//!
+//! At a given (T, ω) the torque equation (1) fixes i_qm for every i_dm, so P7 is a search
+//! over i_dm alone. The feasible set of i_dm (eq 7 with eqs 2–5) need not be one interval,
+//! so the search is global first — a uniform scan of the whole admissible i_dm range —
+//! and then refined by Brent's method on the best feasible bracket, whose ends are moved
+//! onto the constraint boundary where a neighbour is infeasible. When no scan point is
+//! feasible the constraint violation itself is minimised, so that a feasible set narrower
+//! than the scan spacing (near the capability boundary) is still found.
+//!
+//! Since P_e = V_bat i_bus = T ω + W_copper + W_iron + W_battery and i_bus increases
+//! with the terminal power v_d i_d + v_q i_q = T ω + W_copper + W_iron, minimising the
+//! losses, the terminal power and the bus current at fixed (T, ω) are one problem. The
+//! search minimises the terminal power, which needs no square root.
+
+use super::model::{Machine, OperatingPoint};
+use crate::numeric::{boundary, brent_min};
+
+/// Scan points across the admissible i_dm range.
+const SCAN_POINTS: usize = 25;
+/// Absolute tolerance on i_dm, A.
+const CURRENT_TOL_A: f64 = 1e-7;
+const MAX_ITER: usize = 100;
+
+/// The i_dm range that can satisfy ‖i_dq‖ ≤ I_max at torque `torque_nm`: the terminal
+/// d-current is i_dm shifted by N ω L_q i_qm / R_i (eq 2), so the range is the current
+/// limit shifted by that amount (with i_qm at its no-saliency value, padded).
+fn d_current_range(m: &Machine, torque_nm: f64, speed: f64) -> (f64, f64) {
+    let p = &m.machine;
+    let i_qm = torque_nm / (p.pole_pairs * p.rotor_flux_wb);
+    let shift = p.pole_pairs * speed * p.q_inductance_h * i_qm / p.iron_resistance_ohm;
+    let half = 1.05 * p.current_limit_a + 1.0;
+    (shift - half, shift + half)
+}
+
+/// The search state along i_dm at fixed (T, ω).
+struct Line<'a> {
+    m: &'a Machine,
+    torque: f64,
+    speed: f64,
+}
+
+impl Line<'_> {
+    /// (terminal power, violation) at i_dm = x.
+    #[inline]
+    fn at(&self, x: f64) -> (f64, f64) {
+        match self.m.q_current_for_torque(self.torque, x) {
+            Some(y) => {
+                let p = self.m.probe(x, y, self.speed);
+                (p.terminal_power_w, p.violation)
+            }
+            None => (f64::INFINITY, f64::INFINITY),
+        }
+    }
+
+    fn power(&self, x: f64) -> f64 {
+        self.at(x).0
+    }
+
+    fn violation(&self, x: f64) -> f64 {
+        self.at(x).1
+    }
+}
+
+/// Minimises the violation on [x − dx, x + dx] around the least-violating scan point.
+/// Shared by [`most_feasible`] and [`min_loss`] so that both agree on feasibility.
+fn least_violation(line: &Line, x: f64, dx: f64) -> (f64, f64) {
+    brent_min(
+        |x| line.violation(x),
+        x - dx,
+        x + dx,
+        CURRENT_TOL_A,
+        MAX_ITER,
+    )
+}
+
+/// The smallest eq (7) violation over i_dm at (T, ω); ≤ 0 means P7 has a feasible point.
+pub(crate) fn most_feasible(m: &Machine, torque_nm: f64, speed: f64) -> f64 {
+    let line = Line {
+        m,
+        torque: torque_nm,
+        speed,
+    };
+    let (lo, hi) = d_current_range(m, torque_nm, speed);
+    let dx = (hi - lo) / (SCAN_POINTS - 1) as f64;
+    let mut best = (lo, f64::INFINITY);
+    for k in 0..SCAN_POINTS {
+        let x = lo + dx * k as f64;
+        let h = line.violation(x);
+        if h < best.1 {
+            best = (x, h);
+        }
+    }
+    if best.1 <= 0.0 {
+        return best.1;
+    }
+    least_violation(&line, best.0, dx).1.min(best.1)
+}
+
+/// Solves P7 at (T, ω): the feasible operating point of least total loss, or None when no
+/// currents satisfy eqs (1)–(7) there.
+pub fn min_loss(m: &Machine, torque_nm: f64, speed_rad_s: f64) -> Option<OperatingPoint> {
+    if !(torque_nm.is_finite() && speed_rad_s.is_finite()) {
+        return None;
+    }
+    let line = Line {
+        m,
+        torque: torque_nm,
+        speed: speed_rad_s,
+    };
+    let (lo, hi) = d_current_range(m, torque_nm, speed_rad_s);
+    let dx = (hi - lo) / (SCAN_POINTS - 1) as f64;
+
+    // Global stage: scan, keep the best feasible point and the least-violating one.
+    let mut scan = [(0.0, 0.0, 0.0); SCAN_POINTS];
+    for (k, s) in scan.iter_mut().enumerate() {
+        let x = lo + dx * k as f64;
+        let (p, h) = line.at(x);
+        *s = (x, p, h);
+    }
+    let best = scan
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.2 <= 0.0)
+        .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+        .map(|(k, _)| k);
+
+    let (mut a, mut b, seed) = match best {
+        Some(k) => (
+            scan[k.saturating_sub(1)],
+            scan[(k + 1).min(SCAN_POINTS - 1)],
+            scan[k],
+        ),
+        None => {
+            let k = scan
+                .iter()
+                .enumerate()
+                .min_by(|a, b| a.1 .2.total_cmp(&b.1 .2))
+                .map(|(k, _)| k)
+                .expect("scan is not empty");
+            let (x, h) = least_violation(&line, scan[k].0, dx);
+            if h > 0.0 {
+                return None;
+            }
+            let (p, _) = line.at(x);
+            let lo_x = scan[k].0 - dx;
+            let hi_x = scan[k].0 + dx;
+            let (pl, hl) = line.at(lo_x);
+            let (ph, hh) = line.at(hi_x);
+            ((lo_x, pl, hl), (hi_x, ph, hh), (x, p, h))
+        }
+    };
+
+    // Move infeasible bracket ends onto the constraint boundary.
+    if a.2 > 0.0 {
+        let x = boundary(|x| line.violation(x), seed.0, a.0, CURRENT_TOL_A, MAX_ITER);
+        let (p, h) = line.at(x);
+        a = (x, p, h);
+    }
+    if b.2 > 0.0 {
+        let x = boundary(|x| line.violation(x), seed.0, b.0, CURRENT_TOL_A, MAX_ITER);
+        let (p, h) = line.at(x);
+        b = (x, p, h);
+    }
+
+    // Refine: Brent on the bracket, then the best feasible of it, its ends and the seed.
+    let mut chosen = seed;
+    for cand in [a, b] {
+        if cand.2 <= 0.0 && cand.1 < chosen.1 {
+            chosen = cand;
+        }
+    }
+    if b.0 - a.0 > CURRENT_TOL_A {
+        let (x, _) = brent_min(|x| line.power(x), a.0, b.0, CURRENT_TOL_A, MAX_ITER);
+        let (p, h) = line.at(x);
+        if h <= 0.0 && p < chosen.1 {
+            chosen = (x, p, h);
+        }
+    }
+    let i_qm = m.q_current_for_torque(torque_nm, chosen.0)?;
+    m.operating_point(chosen.0, i_qm, speed_rad_s).ok()
+}

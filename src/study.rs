@@ -1,0 +1,269 @@
+//! The drive-schedule study of seed 000 §IV: every schedule × strategy through the blender,
+//! with Wh/mile, recovered, friction and unmet energy and the region counts, beside the
+//! paper's Table III.
+//!
+//! Integration is the left-rectangle rule over the schedule's samples,
+//! E = Σ_{k=0}^{n−2} P_k (t_{k+1} − t_k): each sample's operating point is held until the
+//! next sample, which is exactly what a co-simulation with zero-order-hold inputs at the
+//! sample times computes, so the FMU reproduces these numbers.
+
+use crate::blend::{BlendResult, Blender, Strategy, StrategyIvReading};
+use crate::machine::Region;
+use crate::params::{Params, MILE};
+use crate::schedule::Schedule;
+use crate::vehicle::{demand_trace, DriveTrace};
+use serde::Serialize;
+
+/// Seed 000 Table III, Wh/mile, strategies I–IV.
+pub const PAPER_TABLE_III: [(&str, [f64; 4]); 4] = [
+    ("udds", [320.83, 227.29, 231.86, 226.92]),
+    ("ftp", [352.93, 260.73, 266.71, 260.39]),
+    ("us06", [689.89, 593.67, 602.57, 593.32]),
+    ("nycc", [328.40, 158.39, 157.50, 157.44]),
+];
+
+/// The paper's Wh/mile for a schedule and strategy, where Table III has it.
+pub fn paper_wh_per_mile(schedule: &str, strategy: Strategy) -> Option<f64> {
+    let col = Strategy::ALL
+        .iter()
+        .position(|&s| s == strategy)
+        .filter(|&c| c < 4)?;
+    PAPER_TABLE_III
+        .iter()
+        .find(|(name, _)| name.eq_ignore_ascii_case(schedule))
+        .map(|(_, row)| row[col])
+}
+
+/// Index of a region in [`StudyRow::region_counts`].
+pub fn region_index(r: Region) -> usize {
+    match r {
+        Region::Motoring => 0,
+        Region::Regenerative => 1,
+        Region::NonRegenerativeLowSpeed => 2,
+        Region::NonRegenerativeHighSpeed => 3,
+        Region::Infeasible => 4,
+    }
+}
+
+/// Region names in [`StudyRow::region_counts`] order.
+pub const REGION_NAMES: [&str; 5] = [
+    "motoring",
+    "regenerative",
+    "nonregen_low_speed",
+    "nonregen_high_speed",
+    "infeasible",
+];
+
+/// One schedule under one strategy. Energies in J, positive as named.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct StudyRow {
+    pub schedule: String,
+    pub strategy: String,
+    /// Battery energy per distance, Wh/mile: ∫ V_bat i_bus dt / distance.
+    pub wh_per_mile: f64,
+    /// Table III's figure, where it has one.
+    pub paper_wh_per_mile: Option<f64>,
+    /// ∫ V_bat i_bus dt.
+    pub battery_energy_j: f64,
+    /// Energy returned to the battery, ∫ max(0, −V_bat i_bus) dt.
+    pub regenerated_energy_j: f64,
+    /// Energy dissipated by the friction brakes.
+    pub friction_energy_j: f64,
+    /// Braking energy the machine took at the wheels.
+    pub electric_braking_energy_j: f64,
+    /// Braking energy demanded at the wheels.
+    pub wheel_braking_energy_j: f64,
+    /// Shaft energy ∫ T ω dt.
+    pub shaft_energy_j: f64,
+    /// ∫ W_copper, W_iron, W_battery dt.
+    pub copper_loss_j: f64,
+    pub iron_loss_j: f64,
+    pub battery_loss_j: f64,
+    /// Drive energy demanded but not delivered (beyond P1), and the samples where it was.
+    pub unmet_drive_energy_j: f64,
+    pub unmet_points: usize,
+    /// Distance, m.
+    pub distance_m: f64,
+    /// Samples per region of the point used, in [`REGION_NAMES`] order.
+    pub region_counts: [usize; 5],
+    /// Samples per region of the requested point (before the strategy).
+    pub requested_region_counts: [usize; 5],
+}
+
+/// Runs one schedule through a blender under one strategy. `trace` is the schedule's
+/// demand (eq 10); `on_point` sees each sample's result (for plots).
+pub fn run_trace(
+    blender: &Blender,
+    name: &str,
+    trace: &DriveTrace,
+    strategy: Strategy,
+    reading: StrategyIvReading,
+    mut on_point: impl FnMut(&BlendResult),
+) -> StudyRow {
+    let mut row = StudyRow {
+        schedule: name.to_string(),
+        strategy: strategy.label().to_string(),
+        wh_per_mile: 0.0,
+        paper_wh_per_mile: paper_wh_per_mile(name, strategy),
+        battery_energy_j: 0.0,
+        regenerated_energy_j: 0.0,
+        friction_energy_j: 0.0,
+        electric_braking_energy_j: 0.0,
+        wheel_braking_energy_j: 0.0,
+        shaft_energy_j: 0.0,
+        copper_loss_j: 0.0,
+        iron_loss_j: 0.0,
+        battery_loss_j: 0.0,
+        unmet_drive_energy_j: 0.0,
+        unmet_points: 0,
+        distance_m: 0.0,
+        region_counts: [0; 5],
+        requested_region_counts: [0; 5],
+    };
+    let n = trace.time_s.len();
+    for k in 0..n {
+        let v = trace.speed_m_s[k];
+        let brake = trace.brake_force_n[k];
+        let r = blender.blend_with(strategy, reading, v, brake, trace.drive_force_n[k]);
+        on_point(&r);
+        row.region_counts[region_index(r.region)] += 1;
+        row.requested_region_counts[region_index(r.requested_region)] += 1;
+        if r.unmet_drive_force_n > 0.0 {
+            row.unmet_points += 1;
+        }
+        if k + 1 == n {
+            break;
+        }
+        let dt = trace.time_s[k + 1] - trace.time_s[k];
+        let p = &r.point;
+        row.battery_energy_j += p.electrical_power_w * dt;
+        row.regenerated_energy_j += (-p.electrical_power_w).max(0.0) * dt;
+        row.shaft_energy_j += p.mechanical_power_w * dt;
+        row.copper_loss_j += p.copper_loss_w * dt;
+        row.iron_loss_j += p.iron_loss_w * dt;
+        row.battery_loss_j += p.battery_loss_w * dt;
+        row.friction_energy_j +=
+            r.friction_torque_wheel_nm / blender.vehicle().wheel_radius_m * v * dt;
+        row.electric_braking_energy_j += (-r.machine_wheel_force_n).max(0.0) * v * dt;
+        row.wheel_braking_energy_j += brake * v * dt;
+        row.unmet_drive_energy_j += r.unmet_drive_force_n * v * dt;
+        row.distance_m += v * dt;
+    }
+    row.wh_per_mile = row.battery_energy_j / 3600.0 / (row.distance_m / MILE);
+    row
+}
+
+/// Every schedule × strategy. One blender serves all strategies (they need no rebuild).
+pub fn run_study(
+    params: &Params,
+    blender: &Blender,
+    schedules: &[Schedule],
+    strategies: &[Strategy],
+    reading: StrategyIvReading,
+) -> Vec<StudyRow> {
+    let mut rows = Vec::new();
+    for s in schedules {
+        let trace = demand_trace(s, &params.vehicle, &params.options);
+        for &strategy in strategies {
+            rows.push(run_trace(
+                blender,
+                &s.name,
+                &trace,
+                strategy,
+                reading,
+                |_| {},
+            ));
+        }
+    }
+    rows
+}
+
+/// Table III beside ours: one line per schedule, Wh/mile per strategy with the paper's
+/// figure and the difference in %.
+pub fn format_table(rows: &[StudyRow]) -> String {
+    let mut out = String::new();
+    let mut schedules: Vec<&str> = Vec::new();
+    for r in rows {
+        if !schedules.contains(&r.schedule.as_str()) {
+            schedules.push(&r.schedule);
+        }
+    }
+    let strategies: Vec<&str> = {
+        let mut v: Vec<&str> = Vec::new();
+        for r in rows {
+            if !v.contains(&r.strategy.as_str()) {
+                v.push(&r.strategy);
+            }
+        }
+        v
+    };
+    out.push_str(&format!("{:<8}", "Wh/mile"));
+    for s in &strategies {
+        out.push_str(&format!(" | {:>26}", format!("{s}: ours (paper, Δ%)")));
+    }
+    out.push('\n');
+    for sched in &schedules {
+        out.push_str(&format!("{:<8}", sched.to_uppercase()));
+        for st in &strategies {
+            let Some(r) = rows
+                .iter()
+                .find(|r| r.schedule == *sched && r.strategy == *st)
+            else {
+                out.push_str(&format!(" | {:>26}", "-"));
+                continue;
+            };
+            let cell = match r.paper_wh_per_mile {
+                Some(p) => format!(
+                    "{:.2} ({:.2}, {:+.1}%)",
+                    r.wh_per_mile,
+                    p,
+                    100.0 * (r.wh_per_mile - p) / p
+                ),
+                None => format!("{:.2}", r.wh_per_mile),
+            };
+            out.push_str(&format!(" | {cell:>26}"));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// All rows as CSV, with units in the header.
+pub fn to_csv(rows: &[StudyRow]) -> String {
+    let mut out = String::from(
+        "schedule,strategy,wh_per_mile,paper_wh_per_mile,battery_energy_j,regenerated_energy_j,friction_energy_j,\
+electric_braking_energy_j,wheel_braking_energy_j,shaft_energy_j,copper_loss_j,iron_loss_j,battery_loss_j,\
+unmet_drive_energy_j,unmet_points,distance_m",
+    );
+    for n in REGION_NAMES {
+        out.push_str(&format!(",points_{n}"));
+    }
+    out.push('\n');
+    for r in rows {
+        out.push_str(&format!(
+            "{},{},{:.6},{},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{:.3},{},{:.3}",
+            r.schedule,
+            r.strategy,
+            r.wh_per_mile,
+            r.paper_wh_per_mile
+                .map_or(String::new(), |p| format!("{p:.2}")),
+            r.battery_energy_j,
+            r.regenerated_energy_j,
+            r.friction_energy_j,
+            r.electric_braking_energy_j,
+            r.wheel_braking_energy_j,
+            r.shaft_energy_j,
+            r.copper_loss_j,
+            r.iron_loss_j,
+            r.battery_loss_j,
+            r.unmet_drive_energy_j,
+            r.unmet_points,
+            r.distance_m
+        ));
+        for c in r.region_counts {
+            out.push_str(&format!(",{c}"));
+        }
+        out.push('\n');
+    }
+    out
+}
