@@ -2,7 +2,8 @@
 //! (Samba Murthy, Magee & Taylor), loadable from TOML or JSON.
 //!
 //! Units are SI throughout and every field name carries its unit. Table I quotes
-//! inductances in mH, the battery resistance in mΩ, the energy in kWh, the charge in Ah
+//! inductances in mH and the battery resistance in mΩ (written here as `e-3` literals, which
+//! parse to the double nearest the decimal value), the energy in kWh, the charge in Ah
 //! and the gear efficiency and state of charge in %; those are converted exactly once,
 //! here, in the `Default` impls (the "edge"), using the named constants below.
 //!
@@ -13,8 +14,6 @@ use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::Path;
 
-/// 1 mH in H.
-pub const MILLI: f64 = 1e-3;
 /// 1 Ah in C.
 pub const AMPERE_HOUR: f64 = 3600.0;
 /// 1 kWh in J.
@@ -52,8 +51,8 @@ impl Default for MachineParams {
             pole_pairs: 4.0,
             copper_resistance_ohm: 0.297,
             iron_resistance_ohm: 240.0,
-            d_inductance_h: 0.5841 * MILLI,
-            q_inductance_h: 0.6039 * MILLI,
+            d_inductance_h: 0.5841e-3,
+            q_inductance_h: 0.6039e-3,
             rotor_flux_wb: 0.235,
             current_limit_a: 300.0,
             duty_limit: 0.707,
@@ -81,7 +80,7 @@ impl Default for BatteryParams {
     fn default() -> Self {
         Self {
             open_circuit_voltage_v: 366.3,
-            internal_resistance_ohm: 24.7 * MILLI,
+            internal_resistance_ohm: 24.7e-3,
             energy_capacity_j: 24.72 * KILOWATT_HOUR,
             charge_capacity_c: 67.5 * AMPERE_HOUR,
             initial_soc: 0.90,
@@ -333,6 +332,13 @@ mod tests {
         assert_eq!(t, p);
         let j: Params = from_str(&serde_json::to_string(&p).unwrap(), "p.json").unwrap();
         assert_eq!(j, p);
+    }
+
+    #[test]
+    fn the_shipped_table_i_file_equals_the_defaults() {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("params/table_i.toml");
+        let p: Params = load(&path).unwrap();
+        assert_eq!(p, Params::default(), "regenerate with `regenblend params > params/table_i.toml`");
     }
 
     #[test]
