@@ -489,3 +489,56 @@ fn csv_tables_have_one_row_per_step() {
     .unwrap();
     assert!(jerk_csv(&rows).lines().nth(1).unwrap().starts_with("inf,"));
 }
+
+/// The jerk study on the default 1 ms grid, printed with timings. Slow in a debug build:
+/// run with `cargo test --release --test axle jerk_study_on_the_default_grid -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn jerk_study_on_the_default_grid() {
+    let p = AxleParams::default();
+    let jerks = [0.5, 1.0, 2.0, 2.2, 5.0, 20.0, 100.0, f64::INFINITY];
+    for cutout in [true, false] {
+        let t = std::time::Instant::now();
+        let opts = HorizonOptions {
+            jerk_applies_at_cutout: cutout,
+            ..Default::default()
+        };
+        let rows = jerk_study(&p, &opts, &jerks).unwrap();
+        let iterations: usize = rows.iter().map(|r| r.iterations).sum();
+        println!(
+            "jerk bound applies at the cut-out: {cutout}; {iterations} QPs in {:?}",
+            t.elapsed()
+        );
+        print!("{}", jerk_csv(&rows));
+        for w in rows.windows(2) {
+            assert!(
+                w[1].horizon_energy_j >= w[0].horizon_energy_j * (1.0 - 1e-9),
+                "{w:?}"
+            );
+        }
+        for r in &rows {
+            assert!(r.converged, "{r:?}");
+            assert!(
+                r.horizon_energy_j <= r.per_step_energy_j * (1.0 + 1e-9),
+                "{r:?}"
+            );
+        }
+    }
+    let t = std::time::Instant::now();
+    let n = 1000;
+    let mut sum = 0.0;
+    for i in 0..n {
+        sum += optimise_step(&p, 5.0 + 14.0 * i as f64 / n as f64, 2.6, 2.943).regen_decel_m_s2;
+    }
+    println!("closed form: {:?} per step ({sum:.3})", t.elapsed() / n);
+    let t = std::time::Instant::now();
+    for i in 0..n {
+        sum += optimise_step_qp(&p, 5.0 + 14.0 * i as f64 / n as f64, 2.6, 2.943)
+            .unwrap()
+            .regen_decel_m_s2;
+    }
+    println!("clarabel QP: {:?} per step ({sum:.3})", t.elapsed() / n);
+    let t = std::time::Instant::now();
+    let e = run_event(&p).unwrap();
+    println!("one event ({} steps): {:?}", e.steps.len(), t.elapsed());
+}

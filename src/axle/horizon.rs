@@ -176,15 +176,20 @@ pub fn solve_horizon(p: &AxleParams, o: &HorizonOptions) -> Result<HorizonSoluti
             .position(|v| *v < p.min_regen_speed_m_s)
             .unwrap_or(n)
     };
-    let mut last_crossing = crossing(&speed);
+    // The cut-out step (first step below v_min) of the frozen speeds. A one-step shift of
+    // the cut-out can make the iteration alternate between two trajectories; when the
+    // cut-out returns to the value of two iterations ago, it is locked at the earlier of
+    // the two, which can only stop regen one step early and so stays feasible.
+    let mut cutouts: Vec<usize> = Vec::new();
+    let mut locked: Option<usize> = None;
     for _ in 0..o.max_iterations {
-        // The cut-out step: the earlier of the v_min crossings of the last two speed
-        // trajectories. A one-step shift of the cut-out otherwise makes the iteration
-        // alternate between two trajectories; taking the earlier one can only stop regen one
-        // step early, which stays feasible.
         let now = crossing(&speed);
-        let cutout = now.min(last_crossing);
-        last_crossing = now;
+        let m = cutouts.len();
+        if locked.is_none() && m >= 2 && cutouts[m - 2] == now && cutouts[m - 1] != now {
+            locked = Some(now.min(cutouts[m - 1]));
+        }
+        let cutout = locked.unwrap_or(now);
+        cutouts.push(now);
         // Bounds at the frozen speeds.
         let mut upper = vec![0.0; n];
         let mut low_speed = vec![false; n];
@@ -262,7 +267,13 @@ pub fn solve_horizon(p: &AxleParams, o: &HorizonOptions) -> Result<HorizonSoluti
         speed = euler(p, &friction, &regen);
         let energy = energy_of(&speed, &regen);
         history.push(energy);
-        if (energy - previous).abs() < o.relative_tolerance * energy.abs() {
+        // Converged when the energy has settled and the cut-out the QP assumed is where
+        // the new speeds cross v_min (or, when locked, no later than that).
+        let settled_cutout = match locked {
+            Some(c) => crossing(&speed) >= c,
+            None => crossing(&speed) == cutout,
+        };
+        if settled_cutout && (energy - previous).abs() < o.relative_tolerance * energy.abs() {
             converged = true;
             break;
         }
