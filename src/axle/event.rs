@@ -48,7 +48,7 @@ pub struct BrakingEvent {
 }
 
 impl BrakingEvent {
-    /// The largest |a_R[k+1] − a_R[k]| / dt over the event, m/s³, counting the start from
+    /// The largest `|a_R[k+1] − a_R[k]|` / dt over the event, m/s³, counting the start from
     /// a_R = 0 and, if `include_cutout`, the drop to zero where the speed leaves the window.
     pub fn max_regen_jerk_m_s3(&self, include_cutout: bool) -> f64 {
         let mut prev = 0.0;

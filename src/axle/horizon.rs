@@ -20,7 +20,15 @@
 //! Euler with the new a_R and repeat until the energy changes by less than a relative
 //! `relative_tolerance` between iterations.
 //!
+//! The scheme is local: it converges (tested) to a fixed point that satisfies every
+//! constraint at its own speeds, not to a certified global optimum of the coupled problem,
+//! since the frozen-speed subproblem ignores how `a_R[k]` raises the later speeds.
+//!
 //! With no jerk bound the fixed point is the per-step solution (each subproblem separates).
+//! With a bound J, the per-step solution stays optimal once J exceeds its own largest
+//! jerk: the ramp slope `(η − β) a_desired / t_ramp` (2.01 m/s³ by default) when the
+//! cut-out at v_min is exempt ([`HorizonOptions::jerk_applies_at_cutout`] = false), but
+//! `a_R(v_min)/dt` when regen must also ramp out, i.e. never on a fine grid.
 //! Whether that is also optimal for the coupled problem is answered by
 //! [`AxleParams::per_speed_optimal_regen_m_s2`]: the event energy is `∫ P_R/(a_F + a_R) dv`,
 //! separable in speed, and the per-step choice is optimal when it stays below that a*.
@@ -64,15 +72,15 @@ impl Default for HorizonOptions {
 /// The horizon optimum on the event's Euler grid.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HorizonSolution {
-    /// t[k], s.
+    /// `t[k]`, s.
     pub time_s: Vec<f64>,
-    /// v[k] from forward Euler with the final a_R, m/s.
+    /// `v[k]` from forward Euler with the final a_R, m/s.
     pub speed_m_s: Vec<f64>,
-    /// a_F[k], m/s².
+    /// `a_F[k]`, m/s².
     pub friction_decel_m_s2: Vec<f64>,
-    /// a_R[k], m/s².
+    /// `a_R[k]`, m/s².
     pub regen_decel_m_s2: Vec<f64>,
-    /// P_R[k] at the final speeds, W.
+    /// `P_R[k]` at the final speeds, W.
     pub regen_power_w: Vec<f64>,
     /// E = Σ P_R dt, J.
     pub energy_j: f64,
@@ -82,7 +90,7 @@ pub struct HorizonSolution {
     pub converged: bool,
     /// The per-step (paper) solution's energy on the same grid, J.
     pub per_step_energy_j: f64,
-    /// max_k (P_R[k] − P_Rmax) at the final speeds, W (≤ 0 when the cap holds).
+    /// `max_k (P_R[k] − P_Rmax)` at the final speeds, W (≤ 0 when the cap holds).
     pub max_power_excess_w: f64,
     /// Steps whose final speed is outside the window but whose a_R > 1e-9.
     pub window_violations: usize,
