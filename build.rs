@@ -1,1 +1,134 @@
-fn main() {}
+//! Packs `target/fmu/RegenBlend.fmu` on `cargo build --release` (and does nothing in debug
+//! builds, so `cargo test`/`cargo clippy` stay fast).
+//!
+//! A build script runs before the crates that depend on this library are compiled, so it
+//! cannot use their artefacts. It therefore runs a nested
+//! `cargo build --release -p regenblend-fmu -p regenblend-model-description` in its own
+//! target directory (`target/fmu-build`), guarded by `REGENBLEND_NESTED_BUILD=1` against
+//! recursion, then writes the generated files with the `write-model-description` binary
+//! and zips them with reproducible bytes (`modelDescription/src/pack.rs`):
+//!
+//! ```text
+//! modelDescription.xml
+//! binaries/linux64/RegenBlend.so
+//! documentation/index.html
+//! resources/params.toml
+//! ```
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+#[path = "modelDescription/src/pack.rs"]
+mod pack;
+
+const GUARD: &str = "REGENBLEND_NESTED_BUILD";
+
+/// Variables cargo sets for this build script that must not leak into the nested cargo.
+fn is_build_script_variable(key: &str) -> bool {
+    let keep = [
+        "CARGO_HOME",
+        "CARGO_MAKEFLAGS",
+        "CARGO_TARGET_DIR",
+        "CARGO_NET_OFFLINE",
+        "CARGO_REGISTRIES_CRATES_IO_PROTOCOL",
+    ];
+    (key.starts_with("CARGO_") && !keep.contains(&key))
+        || [
+            "TARGET",
+            "HOST",
+            "OUT_DIR",
+            "PROFILE",
+            "OPT_LEVEL",
+            "DEBUG",
+            "NUM_JOBS",
+            "RUSTC_LINKER",
+            "RUSTDOC",
+        ]
+        .contains(&key)
+}
+
+fn run(cmd: &mut Command) {
+    let status = cmd
+        .status()
+        .unwrap_or_else(|e| panic!("cannot run {cmd:?}: {e}"));
+    assert!(status.success(), "{cmd:?} failed with {status}");
+}
+
+fn main() {
+    for path in [
+        "build.rs",
+        "Cargo.toml",
+        "Cargo.lock",
+        "src",
+        "schedules",
+        "fmu/Cargo.toml",
+        "fmu/src",
+        "modelDescription/Cargo.toml",
+        "modelDescription/src",
+    ] {
+        println!("cargo:rerun-if-changed={path}");
+    }
+    println!("cargo:rerun-if-env-changed={GUARD}");
+    let release = std::env::var("PROFILE").as_deref() == Ok("release");
+    if !release || std::env::var_os(GUARD).is_some() {
+        return;
+    }
+
+    let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("set by cargo"));
+    let target = std::env::var_os("CARGO_TARGET_DIR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| root.join("target"));
+    let nested_target = target.join("fmu-build");
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+
+    let mut nested = Command::new(cargo);
+    nested
+        .current_dir(&root)
+        .args(["build", "--release", "--locked"])
+        .args(["-p", "regenblend-fmu", "-p", "regenblend-model-description"])
+        .arg("--target-dir")
+        .arg(&nested_target)
+        .env(GUARD, "1");
+    for (key, _) in std::env::vars_os() {
+        if let Some(k) = key.to_str() {
+            if is_build_script_variable(k) {
+                nested.env_remove(k);
+            }
+        }
+    }
+    run(&mut nested);
+
+    let out = target.join("fmu");
+    let staging = out.join("staging");
+    if staging.exists() {
+        std::fs::remove_dir_all(&staging).expect("clean target/fmu/staging");
+    }
+    let release_dir = nested_target.join("release");
+    run(Command::new(release_dir.join("write-model-description"))
+        .arg("--out")
+        .arg(&staging));
+    let binaries = staging.join("binaries/linux64");
+    std::fs::create_dir_all(&binaries).expect("create binaries/linux64");
+    std::fs::copy(
+        release_dir.join("libregenblend_fmu.so"),
+        binaries.join("RegenBlend.so"),
+    )
+    .expect("copy libregenblend_fmu.so");
+
+    let files: Vec<(String, Vec<u8>)> = pack::collect(&staging)
+        .expect("list the FMU files")
+        .into_iter()
+        .map(|(name, path)| {
+            let bytes = std::fs::read(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            (name, bytes)
+        })
+        .collect();
+    let archive = pack::pack(&files).unwrap_or_else(|e| panic!("packing the FMU: {e}"));
+    write_atomically(&out.join("RegenBlend.fmu"), &archive);
+}
+
+fn write_atomically(path: &Path, bytes: &[u8]) {
+    let tmp = path.with_extension("fmu.tmp");
+    std::fs::write(&tmp, bytes).unwrap_or_else(|e| panic!("{}: {e}", tmp.display()));
+    std::fs::rename(&tmp, path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+}

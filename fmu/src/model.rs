@@ -1,0 +1,140 @@
+//! What the generic FMI layer needs from a model, and its implementation for
+//! [`regenblend::cosim::CoSim`] through the variable table of `model_description`.
+
+use model_description::{Causality, Type, Value, Variable};
+use regenblend::cosim::{CoSim, CoSimParams};
+use regenblend::params::Validate;
+use std::path::Path;
+
+/// The name of the parameter file inside the FMU's `resources/` folder.
+pub const PARAMETER_FILE: &str = "params.toml";
+
+/// A model the generic FMI 2.0 Co-Simulation layer ([`crate::instance::Instance`]) can run.
+pub trait FmuModel: Clone + 'static {
+    /// The interface table (value references, types, accessors).
+    fn variables() -> &'static [Variable<Self>];
+    /// The LogCategories of the modelDescription (name, description).
+    fn log_categories() -> &'static [(&'static str, &'static str)];
+    /// The GUID of the modelDescription this binary was built with.
+    fn guid() -> String;
+    /// A new model, parameters read from the FMU's resources folder.
+    fn instantiate(resource_dir: Option<&Path>) -> Result<Self, String>;
+    /// Checks the parameter set as a whole (after individual values were accepted).
+    fn check_parameters(&self) -> Result<(), String>;
+    /// Builds what depends on the fixed parameters and evaluates the outputs.
+    fn prepare(&mut self) -> Result<(), String>;
+    /// Sets the time and the initial state (SOC, zero energies).
+    fn reset_time(&mut self, start_time: f64);
+    /// Recomputes the outputs from the inputs.
+    fn evaluate(&mut self);
+    /// Advances `h` seconds with the inputs held. On error nothing has changed.
+    fn step(&mut self, h: f64) -> Result<(), String>;
+    /// The model time.
+    fn time(&self) -> f64;
+    /// The complete state as bytes (with a format version).
+    fn save_state(&self) -> Vec<u8>;
+    /// Restores [`FmuModel::save_state`] bytes; `prepared` says whether the restored phase
+    /// needs the built model. On error nothing has changed.
+    fn restore_state(&mut self, bytes: &[u8], prepared: bool) -> Result<(), String>;
+}
+
+impl FmuModel for CoSim {
+    fn variables() -> &'static [Variable<Self>] {
+        model_description::VARIABLES
+    }
+
+    fn log_categories() -> &'static [(&'static str, &'static str)] {
+        &model_description::LOG_CATEGORIES
+    }
+
+    fn guid() -> String {
+        model_description::guid()
+    }
+
+    fn instantiate(resource_dir: Option<&Path>) -> Result<Self, String> {
+        let dir = resource_dir.ok_or_else(|| {
+            format!("no fmuResourceLocation given: the parameters are read from resources/{PARAMETER_FILE}")
+        })?;
+        let path = dir.join(PARAMETER_FILE);
+        let params: CoSimParams =
+            regenblend::params::load(&path).map_err(|e| format!("parameter file {e}"))?;
+        CoSim::new(params).map_err(|e| format!("parameter file {}: {e}", path.display()))
+    }
+
+    fn check_parameters(&self) -> Result<(), String> {
+        let problems = self.params.problems();
+        if problems.is_empty() {
+            Ok(())
+        } else {
+            Err(problems.join("; "))
+        }
+    }
+
+    fn prepare(&mut self) -> Result<(), String> {
+        CoSim::prepare(self)
+    }
+
+    fn reset_time(&mut self, start_time: f64) {
+        self.reset_totals(start_time);
+    }
+
+    fn evaluate(&mut self) {
+        CoSim::evaluate(self);
+    }
+
+    fn step(&mut self, h: f64) -> Result<(), String> {
+        for v in Self::variables() {
+            if v.causality != Causality::Output || !matches!(v.ty, Type::Real { .. }) {
+                continue;
+            }
+            if let Value::Real(x) = (v.get)(self) {
+                if !x.is_finite() {
+                    return Err(format!(
+                        "{} = {x} at speed = {} m/s, brake_demand = {} N, drive_demand = {} N: \
+                         the step cannot be integrated",
+                        v.name,
+                        self.inputs.speed_m_s,
+                        self.inputs.brake_demand_n,
+                        self.inputs.drive_demand_n
+                    ));
+                }
+            }
+        }
+        let before = self.clone();
+        CoSim::step(self, h);
+        let t = self.totals();
+        let all = [
+            t.time_s,
+            t.soc,
+            t.battery_energy_j,
+            t.regenerated_energy_j,
+            t.friction_energy_j,
+            t.unmet_drive_energy_j,
+            t.distance_m,
+        ];
+        if all.iter().all(|x| x.is_finite()) {
+            Ok(())
+        } else {
+            *self = before;
+            Err(format!("a step of {h} s overflows the integrated totals"))
+        }
+    }
+
+    fn time(&self) -> f64 {
+        self.totals().time_s
+    }
+
+    fn save_state(&self) -> Vec<u8> {
+        CoSim::save_state(self)
+    }
+
+    fn restore_state(&mut self, bytes: &[u8], prepared: bool) -> Result<(), String> {
+        let mut trial = self.clone();
+        CoSim::restore_state(&mut trial, bytes)?;
+        if prepared && !trial.is_prepared() {
+            CoSim::prepare(&mut trial)?;
+        }
+        *self = trial;
+        Ok(())
+    }
+}

@@ -1,0 +1,58 @@
+//! Writes the FMU's generated files.
+//!
+//! ```text
+//! write-model-description               print modelDescription.xml
+//! write-model-description --markdown    print the Markdown variable table
+//! write-model-description --out DIR     write DIR/modelDescription.xml,
+//!                                       DIR/documentation/index.html and
+//!                                       DIR/resources/params.toml
+//! ```
+
+use std::path::Path;
+use std::process::ExitCode;
+
+fn write(path: &Path, text: &str) -> Result<(), String> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn run(args: &[String]) -> Result<(), String> {
+    match args {
+        [] => print!("{}", model_description::model_description_xml()),
+        [flag] if flag == "--markdown" => print!("{}", model_description::docs::markdown()),
+        [flag, dir] if flag == "--out" => {
+            let dir = Path::new(dir);
+            write(
+                &dir.join("modelDescription.xml"),
+                &model_description::model_description_xml(),
+            )?;
+            write(
+                &dir.join("documentation/index.html"),
+                &model_description::docs::html(),
+            )?;
+            write(
+                &dir.join("resources/params.toml"),
+                &model_description::default_params_toml(),
+            )?;
+        }
+        _ => {
+            return Err(format!(
+                "usage: write-model-description [--markdown | --out DIR], got {args:?}"
+            ))
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("write-model-description: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,896 @@
+//! The variable table: every variable of the FMU with its metadata and accessors, the
+//! enumeration types and the log categories. Everything the FMU exposes is defined here.
+//!
+//! Value references: 0 time, 1–99 inputs, 100–199 outputs, 1000– parameters. Names are
+//! structured (`machine.current_limit`); parameter names drop the unit suffix their field
+//! in `resources/params.toml` carries (the unit is the variable's `unit` attribute), and
+//! each parameter records that path in `param_path`.
+
+use crate::{Causality, Initial, Range, Type, Value, Variability, Variable};
+use regenblend::blend::{Strategy, StrategyIvReading};
+use regenblend::cosim::{CoSim, LossModel, MotoringLimit};
+use regenblend::machine::Region;
+use regenblend::params::GearLossWhenBraking;
+
+/// An FMI enumeration type (TypeDefinitions/SimpleType/Enumeration).
+#[derive(Debug)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub description: &'static str,
+    /// (item name, description); the item's FMI value is its position + 1.
+    pub items: &'static [(&'static str, &'static str)],
+}
+
+impl EnumType {
+    /// The item with FMI value `value`.
+    pub fn item(&self, value: i32) -> Option<&'static (&'static str, &'static str)> {
+        let index = usize::try_from(value).ok()?.checked_sub(1)?;
+        self.items.get(index)
+    }
+
+    /// The allowed values as "1 (name), 2 (name), …".
+    pub fn allowed(&self) -> String {
+        let parts: Vec<String> = (1..)
+            .zip(self.items)
+            .map(|(i, (name, _))| format!("{i} ({name})"))
+            .collect();
+        parts.join(", ")
+    }
+}
+
+/// Braking strategies; item names are the `strategy` values of `params.toml`.
+pub static STRATEGY: EnumType = EnumType {
+    name: "Strategy",
+    description: "Brake blending strategy (seed 000, Table II, plus the optimal one)",
+    items: &[
+        (
+            "friction_only",
+            "I: friction brakes only; the spinning machine still draws iron loss",
+        ),
+        (
+            "electric_as_requested",
+            "II: electric braking as requested, friction beyond P2",
+        ),
+        (
+            "shift_both",
+            "III: low-speed non-regenerative points to the P6 torque, high-speed ones to zero",
+        ),
+        (
+            "shift_low_speed",
+            "IV: low-speed non-regenerative points to the P6 torque, high-speed as is",
+        ),
+        (
+            "optimal",
+            "optimal: the electric torque between demand and zero minimising battery current",
+        ),
+    ],
+};
+
+/// Loss models.
+pub static LOSS_MODEL: EnumType = EnumType {
+    name: "LossModel",
+    description: "How the minimum-loss operating point P7 is obtained",
+    items: &[
+        ("exact", "solve P7 exactly at every evaluation"),
+        (
+            "table",
+            "interpolate a P7 table built at initialization (seed 000 section III-A)",
+        ),
+    ],
+};
+
+/// Behaviour beyond P1 when driving.
+pub static MOTORING_LIMIT: EnumType = EnumType {
+    name: "MotoringLimit",
+    description: "What happens when the drive demand exceeds the P1 torque",
+    items: &[
+        (
+            "saturate",
+            "saturate at P1 and report the unmet force and energy",
+        ),
+        (
+            "extrapolate",
+            "non-physical: extrapolate the losses beyond P1 so the demand is met",
+        ),
+    ],
+};
+
+/// Gear loss in eq (11) when braking.
+pub static GEAR_LOSS_WHEN_BRAKING: EnumType = EnumType {
+    name: "GearLossWhenBraking",
+    description: "How the gear efficiency enters eq (11) for braking wheel forces",
+    items: &[
+        ("divide", "T = r_w F / (xi eta), eq (11) as written"),
+        (
+            "multiply",
+            "T = r_w F eta / xi: the gear loses power on the way to the machine",
+        ),
+    ],
+};
+
+/// Which reading of strategy IV applies.
+pub static STRATEGY_IV_READING: EnumType = EnumType {
+    name: "StrategyIvReading",
+    description: "Which reading of strategy IV's low-speed shift applies (seed 000, Table II)",
+    items: &[
+        (
+            "region_only",
+            "shift only low-speed non-regenerative points to P6 (Table II, Fig. 4)",
+        ),
+        (
+            "below_p6",
+            "shift every braking point below the P6 curve to P6 (text under Table II)",
+        ),
+    ],
+};
+
+/// Operating regions (seed 000, Fig. 2).
+pub static REGION: EnumType = EnumType {
+    name: "Region",
+    description: "Where the machine operating point lies (seed 000, Fig. 2)",
+    items: &[
+        ("motoring", "T >= 0 and feasible"),
+        ("regenerative", "T < 0 and the battery is charged"),
+        (
+            "non_regenerative_low_speed",
+            "T < 0, battery discharged, braking harder than P6",
+        ),
+        (
+            "non_regenerative_high_speed",
+            "T < 0, battery discharged, braking softer than P6",
+        ),
+        ("infeasible", "no currents satisfy eqs (1)-(7)"),
+    ],
+};
+
+/// Every enumeration type, in TypeDefinitions order.
+pub static TYPES: [&EnumType; 6] = [
+    &STRATEGY,
+    &STRATEGY_IV_READING,
+    &LOSS_MODEL,
+    &MOTORING_LIMIT,
+    &GEAR_LOSS_WHEN_BRAKING,
+    &REGION,
+];
+
+/// Log categories (name, description). Errors and fatal errors are enabled at
+/// instantiation, `logCalls` only with `loggingOn`; fmi2SetDebugLogging switches them.
+pub static LOG_CATEGORIES: [(&str, &str); 5] = [
+    (
+        "logStatusError",
+        "Calls that return fmi2Error, with the reason",
+    ),
+    (
+        "logStatusFatal",
+        "Calls that return fmi2Fatal, with the reason",
+    ),
+    (
+        "logStatusWarning",
+        "Calls that return fmi2Warning, with the reason",
+    ),
+    (
+        "logStatusDiscard",
+        "Calls that return fmi2Discard, with the reason",
+    ),
+    ("logCalls", "Every FMI function call with its arguments"),
+];
+
+// Exhaustive conversions between the model's enums and FMI enumeration values (position
+// in the item list + 1). A new variant fails to compile here until it gets an item.
+
+pub fn strategy_value(s: Strategy) -> i32 {
+    match s {
+        Strategy::FrictionOnly => 1,
+        Strategy::ElectricAsRequested => 2,
+        Strategy::ShiftBoth => 3,
+        Strategy::ShiftLowSpeed => 4,
+        Strategy::Optimal => 5,
+    }
+}
+
+pub fn strategy_from(v: i32) -> Result<Strategy, String> {
+    Strategy::ALL
+        .into_iter()
+        .find(|s| strategy_value(*s) == v)
+        .ok_or_else(|| format!("no strategy {v}"))
+}
+
+pub fn strategy_iv_reading_value(r: StrategyIvReading) -> i32 {
+    match r {
+        StrategyIvReading::RegionOnly => 1,
+        StrategyIvReading::BelowP6 => 2,
+    }
+}
+
+pub fn strategy_iv_reading_from(v: i32) -> Result<StrategyIvReading, String> {
+    [StrategyIvReading::RegionOnly, StrategyIvReading::BelowP6]
+        .into_iter()
+        .find(|r| strategy_iv_reading_value(*r) == v)
+        .ok_or_else(|| format!("no strategy IV reading {v}"))
+}
+
+pub fn loss_model_value(m: LossModel) -> i32 {
+    match m {
+        LossModel::Exact => 1,
+        LossModel::Table => 2,
+    }
+}
+
+pub fn loss_model_from(v: i32) -> Result<LossModel, String> {
+    [LossModel::Exact, LossModel::Table]
+        .into_iter()
+        .find(|m| loss_model_value(*m) == v)
+        .ok_or_else(|| format!("no loss model {v}"))
+}
+
+pub fn motoring_limit_value(m: MotoringLimit) -> i32 {
+    match m {
+        MotoringLimit::Saturate => 1,
+        MotoringLimit::Extrapolate => 2,
+    }
+}
+
+pub fn motoring_limit_from(v: i32) -> Result<MotoringLimit, String> {
+    [MotoringLimit::Saturate, MotoringLimit::Extrapolate]
+        .into_iter()
+        .find(|m| motoring_limit_value(*m) == v)
+        .ok_or_else(|| format!("no motoring limit {v}"))
+}
+
+pub fn gear_loss_value(g: GearLossWhenBraking) -> i32 {
+    match g {
+        GearLossWhenBraking::Divide => 1,
+        GearLossWhenBraking::Multiply => 2,
+    }
+}
+
+pub fn gear_loss_from(v: i32) -> Result<GearLossWhenBraking, String> {
+    [GearLossWhenBraking::Divide, GearLossWhenBraking::Multiply]
+        .into_iter()
+        .find(|g| gear_loss_value(*g) == v)
+        .ok_or_else(|| format!("no gear-loss option {v}"))
+}
+
+pub fn region_value(r: Region) -> i32 {
+    match r {
+        Region::Motoring => 1,
+        Region::Regenerative => 2,
+        Region::NonRegenerativeLowSpeed => 3,
+        Region::NonRegenerativeHighSpeed => 4,
+        Region::Infeasible => 5,
+    }
+}
+
+const ALL_INPUTS: &[&str] = &["speed", "brake_demand", "drive_demand"];
+const SPEED_ONLY: &[&str] = &["speed"];
+
+const fn real(unit: &'static str, range: Range) -> Type {
+    Type::Real {
+        unit,
+        range,
+        nominal: None,
+    }
+}
+
+/// A fixed Real parameter read from and written to `CoSim::params.<path>`.
+macro_rules! parameter {
+    ($vr:expr, $name:expr, $unit:expr, $range:expr, $path:expr, $desc:expr, $($field:ident).+) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            initial: Some(Initial::Exact),
+            ty: real($unit, $range),
+            description: $desc,
+            param_path: Some($path),
+            depends_on: &[],
+            initial_depends_on: None,
+            get: |m: &CoSim| Value::Real(m.params.$($field).+),
+            set: Some(|m: &mut CoSim, v: Value| {
+                m.params.$($field).+ = v.as_real()?;
+                Ok(())
+            }),
+        }
+    };
+}
+
+/// A fixed enumeration parameter.
+macro_rules! enum_parameter {
+    ($vr:expr, $name:expr, $variability:expr, $ty:expr, $path:expr, $desc:expr, $to:ident, $from:ident, $($field:ident).+) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            causality: Causality::Parameter,
+            variability: $variability,
+            initial: Some(Initial::Exact),
+            ty: Type::Enumeration(&$ty),
+            description: $desc,
+            param_path: Some($path),
+            depends_on: &[],
+            initial_depends_on: None,
+            get: |m: &CoSim| Value::Integer($to(m.params.$($field).+)),
+            set: Some(|m: &mut CoSim, v: Value| {
+                m.params.$($field).+ = $from(v.as_integer()?)?;
+                Ok(())
+            }),
+        }
+    };
+}
+
+/// A continuous input read from and written to `CoSim::inputs.<field>`.
+macro_rules! input {
+    ($vr:expr, $name:expr, $unit:expr, $desc:expr, $field:ident) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Exact),
+            ty: real($unit, Range::NonNegative),
+            description: $desc,
+            param_path: None,
+            depends_on: &[],
+            initial_depends_on: None,
+            get: |m: &CoSim| Value::Real(m.inputs.$field),
+            set: Some(|m: &mut CoSim, v: Value| {
+                m.inputs.$field = v.as_real()?;
+                Ok(())
+            }),
+        }
+    };
+}
+
+/// An algebraic output read from `CoSim::outputs().<field>`.
+macro_rules! output {
+    ($vr:expr, $name:expr, $unit:expr, $deps:expr, $desc:expr, $field:ident) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            ty: real($unit, Range::Finite),
+            description: $desc,
+            param_path: None,
+            depends_on: $deps,
+            initial_depends_on: None,
+            get: |m: &CoSim| Value::Real(m.outputs().$field),
+            set: None,
+        }
+    };
+}
+
+/// An integrated output read from `CoSim::totals().<field>`: not a function of the
+/// current inputs (no Outputs dependencies); at initialization it depends only on `$init`.
+macro_rules! total {
+    ($vr:expr, $name:expr, $unit:expr, $init:expr, $desc:expr, $field:ident) => {
+        Variable {
+            name: $name,
+            vr: $vr,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            ty: real($unit, Range::Finite),
+            description: $desc,
+            param_path: None,
+            depends_on: &[],
+            initial_depends_on: Some($init),
+            get: |m: &CoSim| Value::Real(m.totals().$field),
+            set: None,
+        }
+    };
+}
+
+/// The whole interface, in ModelVariables order.
+pub static VARIABLES: &[Variable<CoSim>] = &[
+    Variable {
+        name: "time",
+        vr: 0,
+        causality: Causality::Independent,
+        variability: Variability::Continuous,
+        initial: None,
+        ty: real("s", Range::Finite),
+        description: "Simulation time",
+        param_path: None,
+        depends_on: &[],
+        initial_depends_on: None,
+        get: |m: &CoSim| Value::Real(m.totals().time_s),
+        set: None,
+    },
+    // ---- inputs (at the wheels)
+    input!(
+        1,
+        "speed",
+        "m/s",
+        "Vehicle speed (forward driving, >= 0)",
+        speed_m_s
+    ),
+    input!(
+        2,
+        "brake_demand",
+        "N",
+        "Brake force demanded at the wheels (>= 0)",
+        brake_demand_n
+    ),
+    input!(
+        3,
+        "drive_demand",
+        "N",
+        "Drive (traction) force demanded at the wheels (>= 0)",
+        drive_demand_n
+    ),
+    // ---- algebraic outputs
+    output!(
+        100,
+        "machine.speed",
+        "rad/s",
+        SPEED_ONLY,
+        "Machine shaft speed (eq 11)",
+        machine_speed_rad_s
+    ),
+    output!(
+        101,
+        "machine.torque",
+        "N.m",
+        ALL_INPUTS,
+        "Machine torque, positive motoring, negative braking",
+        machine_torque_nm
+    ),
+    output!(
+        102,
+        "friction.torque_at_wheels",
+        "N.m",
+        ALL_INPUTS,
+        "Friction brake torque at the wheels (>= 0)",
+        friction_torque_wheel_nm
+    ),
+    output!(
+        103,
+        "battery.current",
+        "A",
+        ALL_INPUTS,
+        "Battery (= DC bus) current, positive = discharge",
+        battery_current_a
+    ),
+    output!(
+        104,
+        "battery.bus_voltage",
+        "V",
+        ALL_INPUTS,
+        "DC bus voltage (eq 5)",
+        bus_voltage_v
+    ),
+    output!(
+        105,
+        "battery.power",
+        "W",
+        ALL_INPUTS,
+        "Battery power V_bat i_bus, positive = discharge (eq 8)",
+        battery_power_w
+    ),
+    output!(
+        106,
+        "machine.mechanical_power",
+        "W",
+        ALL_INPUTS,
+        "Mechanical shaft power T omega (eq 8)",
+        mechanical_power_w
+    ),
+    output!(
+        107,
+        "machine.copper_loss",
+        "W",
+        ALL_INPUTS,
+        "Copper loss (eq 6)",
+        copper_loss_w
+    ),
+    output!(
+        108,
+        "machine.iron_loss",
+        "W",
+        ALL_INPUTS,
+        "Iron loss (eq 6)",
+        iron_loss_w
+    ),
+    output!(
+        109,
+        "battery.loss",
+        "W",
+        ALL_INPUTS,
+        "Battery internal loss (eq 6)",
+        battery_loss_w
+    ),
+    output!(
+        110,
+        "efficiency",
+        "1",
+        ALL_INPUTS,
+        "Power conversion efficiency (eq 9)",
+        efficiency
+    ),
+    Variable {
+        name: "machine.region",
+        vr: 111,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        ty: Type::Enumeration(&REGION),
+        description: "Operating region of the machine point (seed 000, Fig. 2)",
+        param_path: None,
+        depends_on: ALL_INPUTS,
+        initial_depends_on: None,
+        get: |m: &CoSim| Value::Integer(region_value(m.outputs().region)),
+        set: None,
+    },
+    output!(
+        112,
+        "unmet_drive_force",
+        "N",
+        ALL_INPUTS,
+        "Drive force the machine could not deliver (beyond P1)",
+        unmet_drive_force_n
+    ),
+    output!(
+        113,
+        "boundary.p1_torque",
+        "N.m",
+        SPEED_ONLY,
+        "P1: maximum motoring torque at the current speed",
+        p1_torque_nm
+    ),
+    output!(
+        114,
+        "boundary.p2_torque",
+        "N.m",
+        SPEED_ONLY,
+        "P2: most negative braking torque at the current speed",
+        p2_torque_nm
+    ),
+    output!(
+        115,
+        "boundary.p4_torque",
+        "N.m",
+        SPEED_ONLY,
+        "P4: most negative regenerative torque at the current speed",
+        p4_torque_nm
+    ),
+    output!(
+        116,
+        "boundary.p6_torque",
+        "N.m",
+        SPEED_ONLY,
+        "P6: torque of maximum regenerative current at the current speed",
+        p6_torque_nm
+    ),
+    // ---- integrated outputs
+    total!(
+        150,
+        "battery.soc",
+        "1",
+        &["battery.initial_soc"],
+        "State of charge (charge based, dSOC/dt = -i_bus/Q)",
+        soc
+    ),
+    total!(
+        151,
+        "energy.battery",
+        "J",
+        &[],
+        "Battery energy, integral of V_bat i_bus dt (positive = taken from the battery)",
+        battery_energy_j
+    ),
+    total!(
+        152,
+        "energy.regenerated",
+        "J",
+        &[],
+        "Energy returned to the battery, integral of max(0, -V_bat i_bus) dt",
+        regenerated_energy_j
+    ),
+    total!(
+        153,
+        "energy.friction",
+        "J",
+        &[],
+        "Energy dissipated by the friction brakes",
+        friction_energy_j
+    ),
+    total!(
+        154,
+        "energy.unmet_drive",
+        "J",
+        &[],
+        "Drive energy demanded but not delivered (beyond P1)",
+        unmet_drive_energy_j
+    ),
+    total!(155, "distance", "m", &[], "Distance travelled", distance_m),
+    // ---- parameters: Table I (seed 000)
+    parameter!(
+        1000,
+        "machine.pole_pairs",
+        "1",
+        Range::Positive,
+        "ev.machine.pole_pairs",
+        "N, permanent-magnet pole pairs (eq 1, Table I)",
+        ev.machine.pole_pairs
+    ),
+    parameter!(
+        1001,
+        "machine.copper_resistance",
+        "Ohm",
+        Range::Positive,
+        "ev.machine.copper_resistance_ohm",
+        "R, stator copper-loss resistance (eqs 2, 6, Table I)",
+        ev.machine.copper_resistance_ohm
+    ),
+    parameter!(
+        1002,
+        "machine.iron_resistance",
+        "Ohm",
+        Range::Positive,
+        "ev.machine.iron_resistance_ohm",
+        "R_i, iron-loss resistance (eqs 2, 6, Table I)",
+        ev.machine.iron_resistance_ohm
+    ),
+    parameter!(
+        1003,
+        "machine.d_inductance",
+        "H",
+        Range::Positive,
+        "ev.machine.d_inductance_h",
+        "L_d, d-axis inductance (eqs 1, 2, Table I)",
+        ev.machine.d_inductance_h
+    ),
+    parameter!(
+        1004,
+        "machine.q_inductance",
+        "H",
+        Range::Positive,
+        "ev.machine.q_inductance_h",
+        "L_q, q-axis inductance (eqs 1, 2, Table I)",
+        ev.machine.q_inductance_h
+    ),
+    parameter!(
+        1005,
+        "machine.rotor_flux",
+        "Wb",
+        Range::Positive,
+        "ev.machine.rotor_flux_wb",
+        "Lambda, permanent-magnet flux linkage (eqs 1, 2, Table I)",
+        ev.machine.rotor_flux_wb
+    ),
+    parameter!(
+        1006,
+        "machine.current_limit",
+        "A",
+        Range::Positive,
+        "ev.machine.current_limit_a",
+        "I_max, limit on the current vector magnitude (eq 7, Table I)",
+        ev.machine.current_limit_a
+    ),
+    parameter!(
+        1007,
+        "machine.duty_limit",
+        "1",
+        Range::PositiveFraction,
+        "ev.machine.duty_limit",
+        "U_max, limit on the duty-cycle vector magnitude (eq 7, Table I)",
+        ev.machine.duty_limit
+    ),
+    parameter!(
+        1010,
+        "battery.open_circuit_voltage",
+        "V",
+        Range::Positive,
+        "ev.battery.open_circuit_voltage_v",
+        "V_bat, open-circuit voltage (eq 5, Table I)",
+        ev.battery.open_circuit_voltage_v
+    ),
+    parameter!(
+        1011,
+        "battery.internal_resistance",
+        "Ohm",
+        Range::Positive,
+        "ev.battery.internal_resistance_ohm",
+        "R_bat, internal resistance (eqs 5, 6, Table I)",
+        ev.battery.internal_resistance_ohm
+    ),
+    parameter!(
+        1012,
+        "battery.energy_capacity",
+        "J",
+        Range::Positive,
+        "ev.battery.energy_capacity_j",
+        "Energy capacity (Table I: 24.72 kWh); reported only",
+        ev.battery.energy_capacity_j
+    ),
+    parameter!(
+        1013,
+        "battery.charge_capacity",
+        "C",
+        Range::Positive,
+        "ev.battery.charge_capacity_c",
+        "Charge capacity Q (Table I: 67.5 Ah)",
+        ev.battery.charge_capacity_c
+    ),
+    parameter!(
+        1014,
+        "battery.initial_soc",
+        "1",
+        Range::Fraction,
+        "ev.battery.initial_soc",
+        "Initial state of charge (Table I: 90 %)",
+        ev.battery.initial_soc
+    ),
+    parameter!(
+        1020,
+        "vehicle.mass",
+        "kg",
+        Range::Positive,
+        "ev.vehicle.mass_kg",
+        "m_v, vehicle mass (eq 10, Table I)",
+        ev.vehicle.mass_kg
+    ),
+    parameter!(
+        1021,
+        "vehicle.mass_factor",
+        "1",
+        Range::Positive,
+        "ev.vehicle.mass_factor",
+        "delta_m, rotating-mass factor (eq 10, Table I)",
+        ev.vehicle.mass_factor
+    ),
+    parameter!(
+        1022,
+        "vehicle.wheel_radius",
+        "m",
+        Range::Positive,
+        "ev.vehicle.wheel_radius_m",
+        "r_w, wheel radius (eq 11, Table I)",
+        ev.vehicle.wheel_radius_m
+    ),
+    parameter!(
+        1023,
+        "vehicle.frontal_area",
+        "m2",
+        Range::Positive,
+        "ev.vehicle.frontal_area_m2",
+        "a_f, frontal area (eq 10, Table I)",
+        ev.vehicle.frontal_area_m2
+    ),
+    parameter!(
+        1024,
+        "vehicle.drag_coefficient",
+        "1",
+        Range::Positive,
+        "ev.vehicle.drag_coefficient",
+        "c_d, aerodynamic drag coefficient (eq 10, Table I)",
+        ev.vehicle.drag_coefficient
+    ),
+    parameter!(
+        1025,
+        "vehicle.rolling_resistance_coefficient",
+        "1",
+        Range::NonNegative,
+        "ev.vehicle.rolling_resistance_coefficient",
+        "c_r, rolling-resistance coefficient (eq 10, Table I)",
+        ev.vehicle.rolling_resistance_coefficient
+    ),
+    parameter!(
+        1026,
+        "vehicle.gear_ratio",
+        "1",
+        Range::Positive,
+        "ev.vehicle.gear_ratio",
+        "xi_g, fixed gear ratio, machine speed / wheel speed (eq 11, Table I)",
+        ev.vehicle.gear_ratio
+    ),
+    parameter!(
+        1027,
+        "vehicle.gear_efficiency",
+        "1",
+        Range::PositiveFraction,
+        "ev.vehicle.gear_efficiency",
+        "eta_g, gear efficiency (eq 11, Table I: 95 %)",
+        ev.vehicle.gear_efficiency
+    ),
+    // ---- parameters: modelling options
+    parameter!(
+        1030,
+        "options.air_density",
+        "kg/m3",
+        Range::Positive,
+        "ev.options.air_density_kg_m3",
+        "rho_a, air density (eq 10)",
+        ev.options.air_density_kg_m3
+    ),
+    parameter!(
+        1031,
+        "options.gravity",
+        "m/s2",
+        Range::Positive,
+        "ev.options.gravity_m_s2",
+        "g, acceleration of gravity (eq 10)",
+        ev.options.gravity_m_s2
+    ),
+    enum_parameter!(
+        1032,
+        "options.gear_loss_when_braking",
+        Variability::Fixed,
+        GEAR_LOSS_WHEN_BRAKING,
+        "ev.options.gear_loss_when_braking",
+        "How eta_g enters eq (11) for braking forces",
+        gear_loss_value,
+        gear_loss_from,
+        ev.options.gear_loss_when_braking
+    ),
+    enum_parameter!(
+        1040,
+        "strategy",
+        Variability::Tunable,
+        STRATEGY,
+        "strategy",
+        "Brake blending strategy (tunable during the simulation)",
+        strategy_value,
+        strategy_from,
+        strategy
+    ),
+    enum_parameter!(
+        1041,
+        "loss_model",
+        Variability::Fixed,
+        LOSS_MODEL,
+        "loss_model",
+        "Exact P7 per evaluation, or the interpolated table",
+        loss_model_value,
+        loss_model_from,
+        loss_model
+    ),
+    parameter!(
+        1042,
+        "table.torque_step",
+        "N.m",
+        Range::Positive,
+        "table_torque_step_nm",
+        "Loss-table torque resolution",
+        table_torque_step_nm
+    ),
+    parameter!(
+        1043,
+        "table.speed_step",
+        "rad/s",
+        Range::Positive,
+        "table_speed_step_rad_s",
+        "Loss-table speed resolution",
+        table_speed_step_rad_s
+    ),
+    enum_parameter!(
+        1044,
+        "motoring_limit",
+        Variability::Fixed,
+        MOTORING_LIMIT,
+        "motoring_limit",
+        "Behaviour when the drive demand exceeds P1",
+        motoring_limit_value,
+        motoring_limit_from,
+        motoring_limit
+    ),
+    enum_parameter!(
+        1045,
+        "strategy_iv_reading",
+        Variability::Fixed,
+        STRATEGY_IV_READING,
+        "strategy_iv_reading",
+        "Which reading of strategy IV applies",
+        strategy_iv_reading_value,
+        strategy_iv_reading_from,
+        strategy_iv_reading
+    ),
+];
+
+/// `CoSimParams` fields deliberately not exposed, with the reason.
+pub const NOT_EXPOSED: &[(&str, &str)] = &[(
+    "ev.options.derivative_scheme",
+    "only used to derive the demands from a speed trace, which happens outside the FMU",
+)];

@@ -1,0 +1,247 @@
+//! The variable table is complete, consistent and the single source of the XML and docs.
+
+use model_description::units::UNITS;
+use model_description::xml::{default_model, document, guid_of, GUID_PLACEHOLDER};
+use model_description::{
+    guid, model_description_xml, variable_by_name, Causality, Type, Value, Variability, VARIABLES,
+};
+use regenblend::cosim::CoSimParams;
+use serde_json::Value as Json;
+use std::collections::BTreeSet;
+
+/// Every leaf of `CoSimParams` as "a.b.c" paths.
+fn leaves(prefix: &str, v: &Json, out: &mut BTreeSet<String>) {
+    match v {
+        Json::Object(map) => {
+            for (k, child) in map {
+                let p = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                leaves(&p, child, out);
+            }
+        }
+        _ => {
+            out.insert(prefix.to_string());
+        }
+    }
+}
+
+fn at<'a>(v: &'a Json, path: &str) -> &'a Json {
+    path.split('.').fold(v, |v, k| &v[k])
+}
+
+#[test]
+fn names_and_value_references_are_unique_and_described() {
+    let names: BTreeSet<_> = VARIABLES.iter().map(|v| v.name).collect();
+    let vrs: BTreeSet<_> = VARIABLES.iter().map(|v| v.vr).collect();
+    assert_eq!(names.len(), VARIABLES.len());
+    assert_eq!(vrs.len(), VARIABLES.len());
+    for v in VARIABLES {
+        assert!(v.description.len() > 5, "{} has no description", v.name);
+    }
+}
+
+#[test]
+fn every_parameter_field_is_exposed_once() {
+    let json = serde_json::to_value(CoSimParams::default()).unwrap();
+    let mut fields = BTreeSet::new();
+    leaves("", &json, &mut fields);
+    let mut exposed: BTreeSet<String> = VARIABLES
+        .iter()
+        .filter_map(|v| v.param_path.map(String::from))
+        .collect();
+    assert_eq!(
+        exposed.len(),
+        VARIABLES.iter().filter(|v| v.param_path.is_some()).count(),
+        "a params.toml path is exposed twice"
+    );
+    for (path, _why) in model_description::table::NOT_EXPOSED {
+        exposed.insert(path.to_string());
+    }
+    assert_eq!(fields, exposed, "CoSimParams fields vs table parameters");
+}
+
+#[test]
+fn start_values_are_the_library_defaults() {
+    let json = serde_json::to_value(CoSimParams::default()).unwrap();
+    let model = default_model();
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
+        let expected = at(&json, v.param_path.unwrap());
+        match ((v.get)(&model), v.ty) {
+            (Value::Real(x), Type::Real { range, .. }) => {
+                assert_eq!(Some(x), expected.as_f64(), "{}", v.name);
+                assert!(
+                    range.contains(x),
+                    "{} default {x} outside its range",
+                    v.name
+                );
+            }
+            (Value::Integer(i), Type::Enumeration(e)) => {
+                assert_eq!(
+                    e.item(i).unwrap().0,
+                    expected.as_str().unwrap(),
+                    "{}",
+                    v.name
+                );
+            }
+            other => panic!("{}: unexpected {other:?}", v.name),
+        }
+    }
+}
+
+#[test]
+fn enumeration_items_are_the_params_file_spellings() {
+    for v in VARIABLES.iter() {
+        let Type::Enumeration(e) = v.ty else { continue };
+        let Some(path) = v.param_path else { continue };
+        for (i, (name, _)) in (1..).zip(e.items) {
+            let mut model = default_model();
+            v.set(&mut model, Value::Integer(i)).unwrap();
+            assert_eq!((v.get)(&model), Value::Integer(i));
+            let json = serde_json::to_value(model.params).unwrap();
+            assert_eq!(at(&json, path).as_str(), Some(*name), "{} item {i}", v.name);
+        }
+        let mut model = default_model();
+        let n = e.items.len() as i32;
+        let err = v.set(&mut model, Value::Integer(n + 1)).unwrap_err();
+        assert!(
+            err.contains(v.name) && err.contains(&(n + 1).to_string()),
+            "{err}"
+        );
+        assert!(v.set(&mut model, Value::Integer(0)).is_err());
+    }
+}
+
+#[test]
+fn real_parameters_write_their_params_field() {
+    for v in VARIABLES.iter() {
+        let (Some(path), Type::Real { .. }) = (v.param_path, v.ty) else {
+            continue;
+        };
+        let mut model = default_model();
+        let Value::Real(x) = (v.get)(&model) else {
+            panic!()
+        };
+        let new = x * 0.5;
+        v.set(&mut model, Value::Real(new)).unwrap();
+        let json = serde_json::to_value(model.params).unwrap();
+        assert_eq!(at(&json, path).as_f64(), Some(new), "{}", v.name);
+        // Setting it back restores the defaults: no other field was touched.
+        v.set(&mut model, Value::Real(x)).unwrap();
+        assert_eq!(model.params, CoSimParams::default(), "{}", v.name);
+    }
+}
+
+#[test]
+fn inputs_reject_negative_and_non_finite_values_naming_them() {
+    for name in ["speed", "brake_demand", "drive_demand"] {
+        let v = variable_by_name(name).unwrap();
+        assert_eq!(v.causality, Causality::Input);
+        let mut model = default_model();
+        for bad in [-1.0, f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            let err = v.set(&mut model, Value::Real(bad)).unwrap_err();
+            assert!(err.contains(name), "{err}");
+            assert!(err.contains(&bad.to_string()), "{err}");
+            assert!(err.contains("[0, inf)"), "{err}");
+            assert_eq!(model.inputs, Default::default());
+        }
+        v.set(&mut model, Value::Real(12.5)).unwrap();
+        assert_eq!((v.get)(&model), Value::Real(12.5));
+        assert!(v.set(&mut model, Value::Integer(3)).is_err());
+    }
+}
+
+#[test]
+fn outputs_are_read_only_and_depend_on_inputs_only() {
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+    {
+        assert!(v.set.is_none() && !v.is_settable(), "{}", v.name);
+        for d in v.depends_on {
+            let dep = variable_by_name(d).unwrap();
+            assert_eq!(dep.causality, Causality::Input, "{} -> {d}", v.name);
+        }
+        for d in v.initial_depends_on.unwrap_or(&[]) {
+            let dep = variable_by_name(d).unwrap();
+            assert!(matches!(
+                dep.causality,
+                Causality::Input | Causality::Parameter
+            ));
+        }
+    }
+    assert_eq!(
+        variable_by_name("strategy").unwrap().variability,
+        Variability::Tunable
+    );
+}
+
+#[test]
+fn every_unit_used_is_defined_and_every_defined_unit_used() {
+    let used: BTreeSet<&str> = VARIABLES
+        .iter()
+        .filter_map(|v| match v.ty {
+            Type::Real { unit, .. } => Some(unit),
+            _ => None,
+        })
+        .collect();
+    let defined: BTreeSet<&str> = UNITS.iter().map(|u| u.name).collect();
+    assert_eq!(used, defined);
+}
+
+#[test]
+fn guid_follows_the_document_content() {
+    let g = guid();
+    assert_eq!(g, guid(), "deterministic");
+    assert_eq!(g.len(), 38);
+    assert_ne!(guid_of("a"), guid_of("b"));
+    let doc = document(GUID_PLACEHOLDER);
+    assert_eq!(g, guid_of(&doc));
+    let xml = model_description_xml();
+    assert!(xml.contains(&format!("guid=\"{g}\"")));
+    assert_eq!(xml.replace(&g, GUID_PLACEHOLDER), doc);
+}
+
+#[test]
+fn xml_lists_every_variable_output_and_initial_unknown() {
+    let xml = model_description_xml();
+    let mut reader = quick_xml::Reader::from_str(&xml);
+    let (mut scalars, mut unknowns, mut units) = (0, 0, 0);
+    loop {
+        match reader.read_event().unwrap() {
+            quick_xml::events::Event::Start(e) | quick_xml::events::Event::Empty(e) => {
+                match e.local_name().into_inner() {
+                    "ScalarVariable" => scalars += 1,
+                    "Unknown" => unknowns += 1,
+                    "Unit" => units += 1,
+                    _ => {}
+                }
+            }
+            quick_xml::events::Event::Eof => break,
+            _ => {}
+        }
+    }
+    let outputs = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .count();
+    assert_eq!(scalars, VARIABLES.len());
+    assert_eq!(unknowns, 2 * outputs, "Outputs + InitialUnknowns");
+    assert_eq!(units, UNITS.len());
+}
+
+#[test]
+fn committed_variable_table_is_current() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/variables.md");
+    let committed = std::fs::read_to_string(path).unwrap_or_default();
+    assert!(
+        committed == model_description::docs::markdown(),
+        "{path} is stale: run `cargo run -p regenblend-model-description --bin \
+         write-model-description -- --markdown > modelDescription/variables.md`"
+    );
+}
