@@ -1,0 +1,438 @@
+//! Integration tests of the brake blender and the drive-schedule study (issue 3; seed 000
+//! §III–IV, Tables II–III).
+//!
+//! The blenders (exact P7 per evaluation, and the interpolated loss table) and the study
+//! rows are built once per test binary behind `OnceLock`s: building the table costs about
+//! 0.5–0.8 s in a debug build, and one exact study about as much.
+
+use regenblend::blend::{
+    BlendResult, BlendSettings, Blender, LossModel, Strategy, StrategyIvReading,
+};
+use regenblend::params::Params;
+use regenblend::schedule::{builtin, Schedule};
+use regenblend::study::{paper_wh_per_mile, run_study, StudyRow, REGION_NAMES};
+use regenblend::vehicle::{demand_trace, DriveTrace};
+use std::sync::OnceLock;
+
+/// The schedules of Table III.
+const SCHEDULES: [&str; 4] = ["udds", "ftp", "us06", "nycc"];
+
+fn params() -> Params {
+    Params::default()
+}
+
+fn blender(model: LossModel) -> &'static Blender {
+    static EXACT: OnceLock<Blender> = OnceLock::new();
+    static TABLE: OnceLock<Blender> = OnceLock::new();
+    let cell = match model {
+        LossModel::Exact => &EXACT,
+        LossModel::Table => &TABLE,
+    };
+    cell.get_or_init(|| {
+        let settings = BlendSettings {
+            loss_model: model,
+            ..BlendSettings::default()
+        };
+        Blender::new(&params(), settings).expect("Table I builds a blender")
+    })
+}
+
+fn schedules() -> &'static [Schedule] {
+    static S: OnceLock<Vec<Schedule>> = OnceLock::new();
+    S.get_or_init(|| {
+        SCHEDULES
+            .iter()
+            .map(|n| builtin(n).expect("built-in schedule"))
+            .collect()
+    })
+}
+
+fn trace(name: &str) -> DriveTrace {
+    let p = params();
+    let s = schedules()
+        .iter()
+        .find(|s| s.name == name)
+        .expect("schedule");
+    demand_trace(s, &p.vehicle, &p.options)
+}
+
+/// Every schedule × strategy for one loss model and strategy-IV reading, computed once.
+fn study(model: LossModel, reading: StrategyIvReading) -> &'static [StudyRow] {
+    static CELLS: [OnceLock<Vec<StudyRow>>; 4] = [
+        OnceLock::new(),
+        OnceLock::new(),
+        OnceLock::new(),
+        OnceLock::new(),
+    ];
+    let k = match (model, reading) {
+        (LossModel::Exact, StrategyIvReading::RegionOnly) => 0,
+        (LossModel::Exact, StrategyIvReading::BelowP6) => 1,
+        (LossModel::Table, StrategyIvReading::RegionOnly) => 2,
+        (LossModel::Table, StrategyIvReading::BelowP6) => 3,
+    };
+    CELLS[k].get_or_init(|| {
+        run_study(
+            &params(),
+            blender(model),
+            schedules(),
+            &Strategy::ALL,
+            reading,
+        )
+    })
+}
+
+fn row<'a>(rows: &'a [StudyRow], schedule: &str, strategy: Strategy) -> &'a StudyRow {
+    rows.iter()
+        .find(|r| r.schedule == schedule && r.strategy == strategy.label())
+        .unwrap_or_else(|| panic!("no row for {schedule} {}", strategy.label()))
+}
+
+fn wh(rows: &[StudyRow], schedule: &str, strategy: Strategy) -> f64 {
+    row(rows, schedule, strategy).wh_per_mile
+}
+
+const MODELS: [LossModel; 2] = [LossModel::Exact, LossModel::Table];
+const READINGS: [StrategyIvReading; 2] =
+    [StrategyIvReading::RegionOnly, StrategyIvReading::BelowP6];
+
+fn region(name: &str) -> usize {
+    REGION_NAMES
+        .iter()
+        .position(|&n| n == name)
+        .unwrap_or_else(|| panic!("no region {name}"))
+}
+
+#[test]
+fn energy_accounting_closes_on_every_schedule_and_strategy() {
+    let eta = params().vehicle.gear_efficiency;
+    for model in MODELS {
+        for r in study(model, StrategyIvReading::default()) {
+            let ctx = format!("{model:?} {} {}", r.schedule, r.strategy);
+            // Battery energy = shaft energy + all losses: eq (8) with eq (6), summed.
+            let losses = r.copper_loss_j + r.iron_loss_j + r.battery_loss_j;
+            let scale = r.battery_energy_j.abs() + r.shaft_energy_j.abs() + losses;
+            let gap = r.battery_energy_j - (r.shaft_energy_j + losses);
+            assert!(
+                gap.abs() <= 1e-9 * scale,
+                "{ctx}: battery {} J ≠ shaft {} J + losses {losses} J (gap {gap} J)",
+                r.battery_energy_j,
+                r.shaft_energy_j
+            );
+            // Wheel braking energy = electric braking at the wheels + friction.
+            let split = r.electric_braking_energy_j + r.friction_energy_j;
+            assert!(
+                (r.wheel_braking_energy_j - split).abs() <= 1e-9 * r.wheel_braking_energy_j,
+                "{ctx}: wheel braking {} J ≠ electric {} J + friction {} J",
+                r.wheel_braking_energy_j,
+                r.electric_braking_energy_j,
+                r.friction_energy_j
+            );
+            assert!(
+                r.wheel_braking_energy_j > 0.0 && r.friction_energy_j >= 0.0,
+                "{ctx}"
+            );
+            assert!(
+                r.regenerated_energy_j >= 0.0 && r.copper_loss_j >= 0.0,
+                "{ctx}"
+            );
+            // Distance is the schedule's own (left-rectangle) distance.
+            let s = schedules().iter().find(|s| s.name == r.schedule).unwrap();
+            assert!(
+                (r.distance_m - s.distance_m()).abs() <= 1e-9 * s.distance_m(),
+                "{ctx}: distance {} vs {}",
+                r.distance_m,
+                s.distance_m()
+            );
+            assert!(
+                (r.wh_per_mile - r.battery_energy_j / 3600.0 / (r.distance_m / 1609.344)).abs()
+                    <= 1e-12 * r.wh_per_mile.abs(),
+                "{ctx}: Wh/mile"
+            );
+        }
+        // Independently of run_trace: integrate the blender's own per-sample results and
+        // check eq (11) links shaft and wheel: F_machine v = η_g T ω for either sign of T
+        // (Divide, the default), and demanded drive = delivered drive + unmet.
+        for name in SCHEDULES {
+            let tr = trace(name);
+            let b = blender(model);
+            for strategy in Strategy::ALL {
+                let (mut shaft, mut wheel, mut battery) = (0.0, 0.0, 0.0);
+                let (mut drive_demand, mut drive_delivered, mut unmet) = (0.0, 0.0, 0.0);
+                let n = tr.time_s.len();
+                for k in 0..n - 1 {
+                    let dt = tr.time_s[k + 1] - tr.time_s[k];
+                    let v = tr.speed_m_s[k];
+                    let r = b.blend_with(
+                        strategy,
+                        StrategyIvReading::default(),
+                        v,
+                        tr.brake_force_n[k],
+                        tr.drive_force_n[k],
+                    );
+                    shaft += r.point.mechanical_power_w * dt;
+                    wheel += r.machine_wheel_force_n * v * dt;
+                    battery += r.point.electrical_power_w * dt;
+                    drive_demand += tr.drive_force_n[k] * v * dt;
+                    drive_delivered += r.machine_wheel_force_n.max(0.0) * v * dt;
+                    unmet += r.unmet_drive_force_n * v * dt;
+                }
+                let row = row(study(model, StrategyIvReading::default()), name, strategy);
+                let ctx = format!("{model:?} {name} {}", strategy.label());
+                assert!(
+                    (battery - row.battery_energy_j).abs() <= 1e-9 * battery.abs(),
+                    "{ctx}: battery {battery} vs study {}",
+                    row.battery_energy_j
+                );
+                assert!(
+                    (wheel - eta * shaft).abs() <= 1e-9 * wheel.abs().max(shaft.abs()),
+                    "{ctx}: wheel energy {wheel} J ≠ η_g × shaft {shaft} J"
+                );
+                assert!(
+                    (drive_demand - drive_delivered - unmet).abs() <= 1e-9 * drive_demand,
+                    "{ctx}: drive demand {drive_demand} ≠ delivered {drive_delivered} + unmet {unmet}"
+                );
+                assert!((unmet - row.unmet_drive_energy_j).abs() <= 1e-9 * drive_demand);
+            }
+        }
+    }
+}
+
+#[test]
+fn strategy_ordering_holds_on_every_schedule() {
+    // The optimal strategy minimises the bus current per sample over [T_cap, 0], which
+    // contains every other strategy's choice; its only slack is Brent's 1e-6 N·m, worth
+    // O(1e-9) in Wh/mile, so 1e-6 relative is generous.
+    let tol = 1e-6;
+    for model in MODELS {
+        for reading in READINGS {
+            let rows = study(model, reading);
+            for name in SCHEDULES {
+                let ctx = format!("{model:?} {reading:?} {name}");
+                let e = |s| wh(rows, name, s);
+                let i = e(Strategy::FrictionOnly);
+                for s in Strategy::ALL.iter().skip(1) {
+                    assert!(i > e(*s), "{ctx}: I {i} ≤ {} {}", s.label(), e(*s));
+                }
+                let opt = e(Strategy::Optimal);
+                for s in Strategy::ALL {
+                    assert!(
+                        opt <= e(s) * (1.0 + tol),
+                        "{ctx}: optimal {opt} > {} {}",
+                        s.label(),
+                        e(s)
+                    );
+                }
+                let (ii, iv) = (e(Strategy::ElectricAsRequested), e(Strategy::ShiftLowSpeed));
+                assert!(iv <= ii * (1.0 + tol), "{ctx}: IV {iv} > II {ii}");
+                // I recovers nothing: all braking is friction.
+                let r1 = row(rows, name, Strategy::FrictionOnly);
+                assert_eq!(r1.electric_braking_energy_j, 0.0, "{ctx}");
+                assert_eq!(r1.regenerated_energy_j, 0.0, "{ctx}");
+            }
+        }
+    }
+}
+
+#[test]
+fn strategies_i_to_iv_reproduce_the_papers_ordering() {
+    // Wherever Table III (study::PAPER_TABLE_III) ranks strategy a below strategy b, ours
+    // must too (default reading). A tie is accepted only as exact equality, which arises
+    // structurally: III = IV when a schedule has no high-speed non-regenerative point (our
+    // NYCC; the paper's NYCC III − IV = 0.06 Wh/mile says it had a few).
+    let four = &Strategy::ALL[..4];
+    for model in MODELS {
+        let rows = study(model, StrategyIvReading::default());
+        for name in SCHEDULES {
+            for &a in four {
+                for &b in four {
+                    let (pa, pb) = (
+                        paper_wh_per_mile(name, a).unwrap(),
+                        paper_wh_per_mile(name, b).unwrap(),
+                    );
+                    if pa >= pb {
+                        continue;
+                    }
+                    let (oa, ob) = (wh(rows, name, a), wh(rows, name, b));
+                    assert!(
+                        oa <= ob,
+                        "{model:?} {name}: paper {} {pa} < {} {pb} but ours {oa} > {ob}",
+                        a.label(),
+                        b.label()
+                    );
+                    if oa == ob {
+                        println!(
+                            "{model:?} {name}: {} = {} = {oa} (paper {pa} < {pb})",
+                            a.label(),
+                            b.label()
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn iii_beats_ii_only_where_low_speed_points_outweigh_high_speed_ones() {
+    let low = region("nonregen_low_speed");
+    let high = region("nonregen_high_speed");
+    for model in MODELS {
+        let rows = study(model, StrategyIvReading::RegionOnly);
+        for name in SCHEDULES {
+            let ctx = format!("{model:?} {name}");
+            let ii = row(rows, name, Strategy::ElectricAsRequested);
+            let iii = wh(rows, name, Strategy::ShiftBoth);
+            let iv = wh(rows, name, Strategy::ShiftLowSpeed);
+            let counts = ii.requested_region_counts;
+            println!(
+                "{ctx}: II {:.3}, III {iii:.3}, IV {iv:.3} Wh/mile; requested low-speed {}, high-speed {}",
+                ii.wh_per_mile, counts[low], counts[high]
+            );
+            // III = IV + (the high-speed shift to zero), IV = II + (the low-speed shift to
+            // P6): the low-speed shift gains, the high-speed shift loses.
+            assert!(iv <= ii.wh_per_mile, "{ctx}: the low-speed shift must gain");
+            assert!(iii >= iv, "{ctx}: the high-speed shift to zero must lose");
+            if counts[high] == 0 {
+                assert_eq!(iii, iv, "{ctx}: no high-speed point, so III = IV");
+            }
+            // III beats II exactly where the low-speed points outnumber the high-speed.
+            let iii_beats_ii = iii < ii.wh_per_mile;
+            assert_eq!(
+                iii_beats_ii,
+                counts[low] > counts[high],
+                "{ctx}: III {iii} vs II {}, low {} high {}",
+                ii.wh_per_mile,
+                counts[low],
+                counts[high]
+            );
+            // The paper's cases: NYCC III < II; UDDS, FTP, US06 III > II.
+            assert_eq!(iii_beats_ii, name == "nycc", "{ctx}");
+        }
+    }
+}
+
+#[test]
+fn optimal_equals_strategy_iv_below_p6_reading() {
+    // At a braking speed, φ(T) = minimum-loss i_bus is unimodal on the braking torques with
+    // its minimiser at P6 (it falls from P2 to P6 as copper losses shrink faster than the
+    // recovered power, then rises to 0 as the recovered power vanishes while iron losses
+    // stay). So the argmin of φ over [T_cap, 0] is max(T_cap, P6): exactly strategy IV
+    // under the BelowP6 reading. The two differ only in how P6 is found: IV takes it from
+    // the boundary table (P6 linearly interpolated between 5 rad/s nodes), the optimal
+    // strategy by Brent on φ itself. At a minimum φ is flat, so a torque offset δT costs
+    // ½ φ'' δT² — second order: exact mode agrees to 1e-9 relative.
+    // In table mode φ is the bilinear interpolant, linear in T within each 1 N·m cell, so
+    // its minimum sits on a node while IV uses the exact P6, up to 0.5 N·m away on a
+    // segment of slope ≈ φ''·h_T: a first-order but tiny cost, largest relative to the
+    // small regenerative currents of the low-speed NYCC (measured 1e-6); 1e-5 relative.
+    for model in MODELS {
+        let tol = match model {
+            LossModel::Exact => 1e-9,
+            LossModel::Table => 1e-5,
+        };
+        let rows = study(model, StrategyIvReading::BelowP6);
+        for name in SCHEDULES {
+            let opt = wh(rows, name, Strategy::Optimal);
+            let iv = wh(rows, name, Strategy::ShiftLowSpeed);
+            let rel = (opt - iv).abs() / opt;
+            println!("{model:?} {name}: optimal {opt:.6}, IV(BelowP6) {iv:.6}, rel {rel:.2e}");
+            assert!(rel <= tol, "{model:?} {name}: optimal {opt} vs IV {iv}");
+            assert!(
+                opt <= iv * (1.0 + 1e-12),
+                "{model:?} {name}: optimal above IV"
+            );
+        }
+    }
+}
+
+/// The braking samples of a schedule under one strategy: (sample index, blend result).
+fn braking_samples(b: &Blender, name: &str, strategy: Strategy) -> Vec<(usize, BlendResult)> {
+    let tr = trace(name);
+    (0..tr.time_s.len())
+        .filter(|&k| tr.brake_force_n[k] > 0.0)
+        .map(|k| {
+            let r = b.blend_with(
+                strategy,
+                StrategyIvReading::default(),
+                tr.speed_m_s[k],
+                tr.brake_force_n[k],
+                tr.drive_force_n[k],
+            );
+            (k, r)
+        })
+        .collect()
+}
+
+#[test]
+fn optimal_braking_leaves_no_lower_bus_current_between_demand_and_zero() {
+    // Brent stops within 1e-6 N·m of the minimiser; |dφ/dT| ≤ ω/V_bat-scale ≈ 3 A/(N·m)
+    // at the schedules' speeds, so the chosen current may exceed the true minimum by
+    // ~3e-6 A; 1e-5 A covers it. The scan has 201 torques per sample over [T_cap, 0].
+    let tol_a = 1e-5;
+    let n = 201;
+    for model in MODELS {
+        let b = blender(model);
+        let mut samples = 0;
+        let mut worst = 0.0f64;
+        for name in SCHEDULES {
+            for (k, r) in braking_samples(b, name, Strategy::Optimal) {
+                let w = r.machine_speed_rad_s;
+                let t_cap = r.requested_torque_nm.max(r.boundaries[1]);
+                let chosen = r.point.bus_current_a;
+                let ctx = format!(
+                    "{model:?} {name} sample {k}: ω {w}, T_req {}, chose T {} with i_bus {chosen}",
+                    r.requested_torque_nm, r.machine_torque_nm
+                );
+                assert!(
+                    r.machine_torque_nm >= t_cap - 1e-9 && r.machine_torque_nm <= 0.0,
+                    "{ctx}: outside [T_cap {t_cap}, 0]"
+                );
+                samples += 1;
+                for j in 0..n {
+                    let t = t_cap * (1.0 - j as f64 / (n - 1) as f64);
+                    let Some(p) = b.losses(t, w) else { continue };
+                    worst = worst.max(chosen - p.bus_current_a);
+                    assert!(
+                        p.bus_current_a >= chosen - tol_a,
+                        "{ctx}: T {t} gives i_bus {} (charges: {})",
+                        p.bus_current_a,
+                        p.bus_current_a < 0.0
+                    );
+                }
+            }
+        }
+        println!(
+            "{model:?}: {samples} braking samples scanned, worst scan advantage {worst:.3e} A"
+        );
+        assert!(samples > 500, "{samples}");
+    }
+}
+
+#[test]
+fn table_and_exact_loss_models_agree_to_a_tenth_of_a_percent() {
+    let mut worst = (0.0f64, String::new());
+    for reading in READINGS {
+        let exact = study(LossModel::Exact, reading);
+        let table = study(LossModel::Table, reading);
+        for name in SCHEDULES {
+            for s in Strategy::ALL {
+                let (e, t) = (wh(exact, name, s), wh(table, name, s));
+                let rel = (t - e).abs() / e.abs();
+                if rel > worst.0 {
+                    worst = (rel, format!("{reading:?} {name} {}", s.label()));
+                }
+                assert!(
+                    rel <= 1e-3,
+                    "{reading:?} {name} {}: table {t} vs exact {e} Wh/mile ({:.3}%)",
+                    s.label(),
+                    100.0 * rel
+                );
+            }
+        }
+    }
+    println!(
+        "table vs exact: worst {:.4}% at {}",
+        100.0 * worst.0,
+        worst.1
+    );
+}
