@@ -299,7 +299,9 @@ fn p7_optima_beat_a_2d_brute_force_scan() {
     let w_max = max_speed(&m);
     let i_max = m.machine.current_limit_a;
     let n = 401;
-    let (lo, hi) = (-i_max - 5.0, i_max + 5.0);
+    // Wide enough for the whole feasible set: |i_dm − i_d| < 4 A and |i_qm − i_q| < 8 A at
+    // Table I's maximum speed (eq 2, rows 3–4).
+    let (lo, hi) = (-i_max - 10.0, i_max + 10.0);
     let h = (hi - lo) / (n - 1) as f64;
     let delta_nm = 3.0;
     let mut band_points = 0;
