@@ -1,0 +1,92 @@
+"""Shared fixtures: the packed FMU, its model description, and instances whose logger
+messages are captured (through FMPy's native proxy, which formats the variadic message)."""
+
+import pathlib
+import shutil
+import tempfile
+from ctypes import byref
+
+import pytest
+from fmpy import extract, read_model_description
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+from fmpy.logging import addLoggerProxy
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU = ROOT / "target" / "fmu" / "RegenBlend.fmu"
+CLI = ROOT / "target" / "release" / "regenblend"
+
+
+@pytest.fixture(scope="session")
+def fmu_path():
+    assert FMU.is_file(), f"{FMU} is missing: run `cargo build --release` first"
+    return FMU
+
+
+@pytest.fixture(scope="session")
+def md(fmu_path):
+    return read_model_description(str(fmu_path))
+
+
+@pytest.fixture(scope="session")
+def unzipdir(fmu_path):
+    d = tempfile.mkdtemp(prefix="regenblend-fmu-")
+    extract(str(fmu_path), d)
+    yield d
+    shutil.rmtree(d, ignore_errors=True)
+
+
+@pytest.fixture(scope="session")
+def vr(md):
+    """name -> value reference"""
+    return {v.name: v.valueReference for v in md.modelVariables}
+
+
+class Instance:
+    """One FMU2Slave instance with its logger messages kept in `messages`
+    as (status, category, text)."""
+
+    def __init__(self, md, unzipdir, name="instance", logging_on=False):
+        self.messages = []
+
+        def logger(env, instance_name, status, category, message):
+            self.messages.append((status, category.decode(), message.decode()))
+
+        self.callbacks = fmi2CallbackFunctions()
+        self.callbacks.logger = fmi2CallbackLoggerTYPE(logger)
+        addLoggerProxy(byref(self.callbacks))
+        self.fmu = FMU2Slave(
+            guid=md.guid,
+            unzipDirectory=unzipdir,
+            modelIdentifier=md.coSimulation.modelIdentifier,
+            instanceName=name,
+        )
+        self.fmu.instantiate(callbacks=self.callbacks, loggingOn=logging_on)
+
+    def initialize(self, start=0.0):
+        self.fmu.setupExperiment(startTime=start)
+        self.fmu.enterInitializationMode()
+        self.fmu.exitInitializationMode()
+
+    def errors(self):
+        return [m for (s, c, m) in self.messages if s >= 3]
+
+    def free(self):
+        self.fmu.freeInstance()
+
+
+@pytest.fixture
+def make_instance(md, unzipdir):
+    made = []
+
+    def make(name="instance", logging_on=False):
+        inst = Instance(md, unzipdir, name, logging_on)
+        made.append(inst)
+        return inst
+
+    yield make
+    for inst in made:
+        inst.free()
