@@ -11,7 +11,7 @@
 //! torque limits, interpolated in speed.
 
 use super::boundaries::{max_speed, torque_range};
-use super::min_loss::min_loss;
+use super::min_loss::{min_loss, min_loss_near};
 use super::model::{efficiency, Machine, OperatingPoint};
 use std::fmt;
 
@@ -144,6 +144,8 @@ impl LossMap {
             };
             let at_lo = node(lo).ok_or(LossMapError::NoCapability)?;
             let at_hi = node(hi).ok_or(LossMapError::NoCapability)?;
+            // Sweep the column upwards, warm-starting each node from the one below.
+            let mut guess: Option<f64> = None;
             for i in 0..n_torque {
                 let t = torque_min + i as f64 * torque_step_nm;
                 let value = if t <= lo {
@@ -151,8 +153,14 @@ impl LossMap {
                 } else if t >= hi {
                     at_hi
                 } else {
+                    let op = match guess {
+                        Some(x) => min_loss_near(machine, t, w, x),
+                        None => min_loss(machine, t, w),
+                    };
+                    guess = op.map(|op| op.i_dm);
                     // Inside the range P7 is feasible up to the solver's boundary tolerance.
-                    node(t).unwrap_or(if t - lo < hi - t { at_lo } else { at_hi })
+                    op.map(|op| [op.terminal_power(), op.copper_loss_w, op.iron_loss_w])
+                        .unwrap_or(if t - lo < hi - t { at_lo } else { at_hi })
                 };
                 nodes.push(value);
             }

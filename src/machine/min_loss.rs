@@ -125,7 +125,7 @@ pub fn min_loss(m: &Machine, torque_nm: f64, speed_rad_s: f64) -> Option<Operati
         .min_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
         .map(|(k, _)| k);
 
-    let (mut a, mut b, seed) = match best {
+    let (a, b, seed) = match best {
         Some(k) => (
             scan[k.saturating_sub(1)],
             scan[(k + 1).min(SCAN_POINTS - 1)],
@@ -151,7 +151,20 @@ pub fn min_loss(m: &Machine, torque_nm: f64, speed_rad_s: f64) -> Option<Operati
         }
     };
 
+    let chosen = refine(&line, a, b, seed);
+    let i_qm = m.q_current_for_torque(torque_nm, chosen.0)?;
+    m.operating_point(chosen.0, i_qm, speed_rad_s).ok()
+}
+
+/// A scanned point: (i_dm, terminal power, violation).
+type Sample = (f64, f64, f64);
+
+/// The refinement stage shared by the global and the warm-started solve: move infeasible
+/// bracket ends [a, b] onto the constraint boundary (from the feasible `seed`), run Brent
+/// on the bracket, and keep the best feasible of its result, its ends and the seed.
+fn refine(line: &Line, a: Sample, b: Sample, seed: Sample) -> Sample {
     // Move infeasible bracket ends onto the constraint boundary.
+    let (mut a, mut b) = (a, b);
     if a.2 > 0.0 {
         let x = boundary(|x| line.violation(x), seed.0, a.0, CURRENT_TOL_A, MAX_ITER);
         let (p, h) = line.at(x);
@@ -176,6 +189,42 @@ pub fn min_loss(m: &Machine, torque_nm: f64, speed_rad_s: f64) -> Option<Operati
         if h <= 0.0 && p < chosen.1 {
             chosen = (x, p, h);
         }
+    }
+    chosen
+}
+
+/// Bracket half-width of the warm-started solve, A.
+const WARM_BRACKET_A: f64 = 2.0;
+
+/// P7 started from a nearby solution's i_dm (as when sweeping torque along a loss-map
+/// column): Brent on a small bracket around the guess, accepted only when its minimum is
+/// interior to the bracket or on a constraint boundary; otherwise (or when the guess is
+/// infeasible) the global [`min_loss`] decides. Same answer, about a third of the work.
+pub fn min_loss_near(m: &Machine, torque_nm: f64, speed_rad_s: f64, i_dm_guess: f64) -> Option<OperatingPoint> {
+    if !(torque_nm.is_finite() && speed_rad_s.is_finite() && i_dm_guess.is_finite()) {
+        return None;
+    }
+    let line = Line {
+        m,
+        torque: torque_nm,
+        speed: speed_rad_s,
+    };
+    let sample = |x: f64| {
+        let (p, h) = line.at(x);
+        (x, p, h)
+    };
+    let seed = sample(i_dm_guess);
+    if seed.2 > 0.0 {
+        return min_loss(m, torque_nm, speed_rad_s);
+    }
+    let a = sample(i_dm_guess - WARM_BRACKET_A);
+    let b = sample(i_dm_guess + WARM_BRACKET_A);
+    let chosen = refine(&line, a, b, seed);
+    // A minimum at a feasible bracket end may continue outside the bracket.
+    let at_free_end = (a.2 <= 0.0 && (chosen.0 - a.0).abs() < 1e3 * CURRENT_TOL_A)
+        || (b.2 <= 0.0 && (chosen.0 - b.0).abs() < 1e3 * CURRENT_TOL_A);
+    if at_free_end {
+        return min_loss(m, torque_nm, speed_rad_s);
     }
     let i_qm = m.q_current_for_torque(torque_nm, chosen.0)?;
     m.operating_point(chosen.0, i_qm, speed_rad_s).ok()

@@ -28,5 +28,5 @@ pub use boundaries::{
     BoundaryCurves, SpeedBoundaries,
 };
 pub use loss_map::{LossMap, LossMapError, LossMapPoint};
-pub use min_loss::min_loss;
+pub use min_loss::{min_loss, min_loss_near};
 pub use model::{efficiency, Infeasibility, Machine, OperatingPoint};
