@@ -11,7 +11,9 @@ step "boundaries, loss map and drive-schedule study (Rust)"
 mkdir -p out
 target/release/regenblend boundaries --out out
 target/release/regenblend lossmap --out out
-target/release/regenblend study --out out
+target/release/regenblend study --out out --json out/study.json
+step "rear-axle braking event, sweeps and jerk study (seed 001)"
+target/release/regenblend axle --out out --jerk 2,20
 step "drive-schedule study through the FMU (FMPy)"
 ensure_venv
 .venv/bin/python examples/run_schedules.py --fmu target/fmu/RegenBlend.fmu --out out
