@@ -139,7 +139,8 @@ mod tests {
     #[test]
     fn brent_finds_an_interior_minimum() {
         let (x, fx) = brent_min(|x| (x - 1.234).powi(2) + 3.0, -10.0, 10.0, 1e-10, 200);
-        assert!((x - 1.234).abs() < 1e-8, "{x}");
+        // A minimum locates only to about √ε·|x| (f is flat to first order there).
+        assert!((x - 1.234).abs() < 2.0 * f64::EPSILON.sqrt() * 1.234, "{x}");
         assert!((fx - 3.0).abs() < 1e-14);
     }
 

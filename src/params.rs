@@ -338,7 +338,11 @@ mod tests {
     fn the_shipped_table_i_file_equals_the_defaults() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("params/table_i.toml");
         let p: Params = load(&path).unwrap();
-        assert_eq!(p, Params::default(), "regenerate with `regenblend params > params/table_i.toml`");
+        assert_eq!(
+            p,
+            Params::default(),
+            "regenerate with `regenblend params > params/table_i.toml`"
+        );
     }
 
     #[test]

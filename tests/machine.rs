@@ -439,11 +439,20 @@ fn regenerative_boundaries_p4_p5_p6_lose_their_property_a_step_beyond() {
         let i4 = bus(&m, p4, w).expect("P4 feasible");
         let i5 = bus(&m, p5, w).expect("P5 feasible");
         let i6 = bus(&m, p6, w).expect("P6 feasible");
+        // On the boundary i_bus = 0; the boundaries come from warm-started solves and this
+        // check from cold ones. Both locate i_dm to ~1e-7 A, which on a voltage-limited
+        // optimum moves i_bus by up to ~1e-8 A, so allow 1e-7 A (4e-5 W at the battery).
         assert!(
-            i4 <= 0.0 && i5 <= 0.0,
+            i4 <= 1e-7 && i5 <= 1e-7,
             "{ctx}: i_bus(P4) {i4}, i_bus(P5) {i5}"
         );
-        assert_eq!(Some(i6), b.p6_bus_current_a, "{ctx}: reported P6 current");
+        // The reported current comes from a warm-started solve, this one from a cold
+        // start: the same optimum to rounding, not necessarily the same bits.
+        let reported = b.p6_bus_current_a.expect("P6 current reported");
+        assert!(
+            (i6 - reported).abs() <= 1e-9 * (1.0 + i6.abs()),
+            "{ctx}: reported P6 current {reported}, recomputed {i6}"
+        );
         assert!(i6 < 0.0, "{ctx}: P6 does not charge");
         if p4 > p2 + STEP_NM {
             low_speed_cases += 1;

@@ -6,7 +6,8 @@
 
 use super::{Strategy, StrategyIvReading};
 use crate::machine::{
-    boundaries_at, classify, min_loss, LossMap, LossMapError, LossMapPoint, Machine, Region,
+    boundaries_at, boundaries_from, classify, min_loss, LossMap, LossMapError, LossMapPoint,
+    Machine, Region, SpeedBoundaries,
 };
 use crate::numeric::brent_min;
 use crate::params::{ModelOptions, Params, VehicleParams};
@@ -82,13 +83,28 @@ pub struct BoundaryTable {
 }
 
 impl BoundaryTable {
-    /// Solves P1–P6 every `speed_step` rad/s up to `max_speed`.
+    /// Solves P1–P6 exactly every `speed_step` rad/s up to `max_speed`.
     pub fn build(machine: &Machine, max_speed: f64, speed_step: f64) -> Self {
+        Self::tabulate(max_speed, speed_step, |w| boundaries_at(machine, w))
+    }
+
+    /// P1–P6 on the loss map's own speed columns, from its torque limits and its
+    /// interpolated bus current: in table mode the boundaries then agree with the losses
+    /// the table reports (a point on the tabulated P4 charges nothing, by the table), and
+    /// cost almost nothing to find.
+    pub fn from_loss_map(map: &LossMap) -> Self {
+        let (speed_step, max_speed) = (map.speed_step_rad_s(), map.max_speed_rad_s());
+        Self::tabulate(max_speed, speed_step, |w| {
+            let current = |t: f64| map.lookup(t, w).map_or(f64::INFINITY, |p| p.bus_current_a);
+            boundaries_from(w, map.torque_range(w), current)
+        })
+    }
+
+    fn tabulate(max_speed: f64, speed_step: f64, at: impl Fn(f64) -> SpeedBoundaries) -> Self {
         let n = (max_speed / speed_step).ceil() as usize + 1;
         let rows = (0..n)
             .map(|j| {
-                let w = (j as f64 * speed_step).min(max_speed * (1.0 - 1e-9));
-                let b = boundaries_at(machine, w);
+                let b = at((j as f64 * speed_step).min(max_speed * (1.0 - 1e-9)));
                 let p1 = b.p1_max_motoring_nm.unwrap_or(0.0);
                 let p2 = b.p2_min_braking_nm.unwrap_or(0.0);
                 let p6 = b.p6_max_regen_current_nm.unwrap_or(0.0);
@@ -183,12 +199,12 @@ impl Blender {
                 value: step,
             });
         }
-        let max_speed = match &loss_map {
-            Some(map) => map.max_speed_rad_s(),
-            None => crate::machine::max_speed(&machine),
+        let boundaries = match &loss_map {
+            Some(map) => BoundaryTable::from_loss_map(map),
+            None => BoundaryTable::build(&machine, crate::machine::max_speed(&machine), step),
         };
         Ok(Self {
-            boundaries: BoundaryTable::build(&machine, max_speed, step),
+            boundaries,
             machine,
             vehicle: params.vehicle,
             options: params.options,

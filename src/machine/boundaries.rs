@@ -12,11 +12,12 @@
 //! Minimising i_bus under the torque constraint is the same as minimising losses (P7), so
 //! φ is exactly the bus current the machine draws when run at minimum loss.
 
-use super::min_loss::{min_loss, most_feasible};
+use super::min_loss::{min_loss, min_loss_near, most_feasible};
 use super::model::Machine;
 use super::Region;
 use crate::numeric::{boundary, brent_min};
 use serde::Serialize;
+use std::cell::Cell;
 
 /// Absolute tolerance on boundary torques, N·m.
 const TORQUE_TOL_NM: f64 = 1e-6;
@@ -100,6 +101,38 @@ pub fn torque_range(m: &Machine, speed: f64) -> Option<(f64, f64)> {
 
 /// Solves P1–P6 at one speed.
 pub fn boundaries_at(m: &Machine, speed_rad_s: f64) -> SpeedBoundaries {
+    boundaries_in_range(m, speed_rad_s, torque_range(m, speed_rad_s))
+}
+
+/// Solves P1–P6 at one speed given its feasible torque range (from [`torque_range`], or a
+/// loss map that has already computed it), with exact P7 solves for φ.
+pub fn boundaries_in_range(
+    m: &Machine,
+    speed_rad_s: f64,
+    range: Option<(f64, f64)>,
+) -> SpeedBoundaries {
+    // φ(T), each P7 solve warm-started from the previous one (the searches move T in ever
+    // smaller steps, so the previous optimum is a good guess).
+    let last_i_dm = Cell::new(None::<f64>);
+    let phi = |t: f64| {
+        let op = match last_i_dm.get() {
+            Some(x) => min_loss_near(m, t, speed_rad_s, x),
+            None => min_loss(m, t, speed_rad_s),
+        };
+        last_i_dm.set(op.map(|op| op.i_dm));
+        op.map_or(f64::INFINITY, |op| op.bus_current_a)
+    };
+    boundaries_from(speed_rad_s, range, phi)
+}
+
+/// P1–P6 at one speed from its feasible torque range and any minimum-loss bus current
+/// function φ(T) (exact P7, or a loss map's interpolant so that the boundaries agree with
+/// the losses that map reports).
+pub fn boundaries_from(
+    speed_rad_s: f64,
+    range: Option<(f64, f64)>,
+    phi: impl Fn(f64) -> f64,
+) -> SpeedBoundaries {
     let mut b = SpeedBoundaries {
         speed_rad_s,
         p1_max_motoring_nm: None,
@@ -110,7 +143,7 @@ pub fn boundaries_at(m: &Machine, speed_rad_s: f64) -> SpeedBoundaries {
         p6_max_regen_current_nm: None,
         p6_bus_current_a: None,
     };
-    let Some((lo, hi)) = torque_range(m, speed_rad_s) else {
+    let Some((lo, hi)) = range else {
         return b;
     };
     b.p1_max_motoring_nm = (hi >= 0.0).then_some(hi);
@@ -120,10 +153,8 @@ pub fn boundaries_at(m: &Machine, speed_rad_s: f64) -> SpeedBoundaries {
     let p3 = hi.min(0.0);
     b.p2_min_braking_nm = Some(lo);
     b.p3_max_braking_nm = Some(p3);
-
-    let phi = |t: f64| bus_current_at(m, t, speed_rad_s);
     let (mut t6, mut i6) = if p3 - lo > TORQUE_TOL_NM {
-        brent_min(phi, lo, p3, TORQUE_TOL_NM, MAX_ITER)
+        brent_min(&phi, lo, p3, TORQUE_TOL_NM, MAX_ITER)
     } else {
         (p3, phi(p3))
     };
@@ -142,13 +173,13 @@ pub fn boundaries_at(m: &Machine, speed_rad_s: f64) -> SpeedBoundaries {
     b.p4_min_regen_nm = Some(if i_lo <= 0.0 {
         lo
     } else {
-        boundary(phi, t6, lo, TORQUE_TOL_NM, MAX_ITER)
+        boundary(&phi, t6, lo, TORQUE_TOL_NM, MAX_ITER)
     });
     let i_hi = phi(p3);
     b.p5_max_regen_nm = Some(if i_hi <= 0.0 {
         p3
     } else {
-        boundary(phi, t6, p3, TORQUE_TOL_NM, MAX_ITER)
+        boundary(&phi, t6, p3, TORQUE_TOL_NM, MAX_ITER)
     });
     b
 }

@@ -144,8 +144,11 @@ impl LossMap {
             };
             let at_lo = node(lo).ok_or(LossMapError::NoCapability)?;
             let at_hi = node(hi).ok_or(LossMapError::NoCapability)?;
-            // Sweep the column upwards, warm-starting each node from the one below.
-            let mut guess: Option<f64> = None;
+            // Sweep the column upwards, warm-starting each node from the two below it
+            // (linear prediction: the optimum i_dm moves by up to a few A per N·m in
+            // field weakening).
+            let mut last: Option<f64> = None;
+            let mut before_last: Option<f64> = None;
             for i in 0..n_torque {
                 let t = torque_min + i as f64 * torque_step_nm;
                 let value = if t <= lo {
@@ -153,11 +156,13 @@ impl LossMap {
                 } else if t >= hi {
                     at_hi
                 } else {
-                    let op = match guess {
-                        Some(x) => min_loss_near(machine, t, w, x),
-                        None => min_loss(machine, t, w),
+                    let op = match (last, before_last) {
+                        (Some(x1), Some(x0)) => min_loss_near(machine, t, w, 2.0 * x1 - x0),
+                        (Some(x1), None) => min_loss_near(machine, t, w, x1),
+                        _ => min_loss(machine, t, w),
                     };
-                    guess = op.map(|op| op.i_dm);
+                    before_last = last;
+                    last = op.map(|op| op.i_dm);
                     // Inside the range P7 is feasible up to the solver's boundary tolerance.
                     op.map(|op| [op.terminal_power(), op.copper_loss_w, op.iron_loss_w])
                         .unwrap_or(if t - lo < hi - t { at_lo } else { at_hi })
@@ -186,6 +191,11 @@ impl LossMap {
     /// Memory held by the table, bytes.
     pub fn memory_bytes(&self) -> usize {
         self.nodes.len() * std::mem::size_of::<[f64; 3]>() + self.column_range.len() * 16
+    }
+
+    /// The speed resolution, rad/s.
+    pub fn speed_step_rad_s(&self) -> f64 {
+        self.speed_step
     }
 
     /// The highest feasible speed, rad/s.

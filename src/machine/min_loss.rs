@@ -151,7 +151,7 @@ pub fn min_loss(m: &Machine, torque_nm: f64, speed_rad_s: f64) -> Option<Operati
         }
     };
 
-    let chosen = refine(&line, a, b, seed);
+    let chosen = refine(&line, a, b, seed, CURRENT_TOL_A);
     let i_qm = m.q_current_for_torque(torque_nm, chosen.0)?;
     m.operating_point(chosen.0, i_qm, speed_rad_s).ok()
 }
@@ -162,16 +162,16 @@ type Sample = (f64, f64, f64);
 /// The refinement stage shared by the global and the warm-started solve: move infeasible
 /// bracket ends [a, b] onto the constraint boundary (from the feasible `seed`), run Brent
 /// on the bracket, and keep the best feasible of its result, its ends and the seed.
-fn refine(line: &Line, a: Sample, b: Sample, seed: Sample) -> Sample {
+fn refine(line: &Line, a: Sample, b: Sample, seed: Sample, tol: f64) -> Sample {
     // Move infeasible bracket ends onto the constraint boundary.
     let (mut a, mut b) = (a, b);
     if a.2 > 0.0 {
-        let x = boundary(|x| line.violation(x), seed.0, a.0, CURRENT_TOL_A, MAX_ITER);
+        let x = boundary(|x| line.violation(x), seed.0, a.0, tol, MAX_ITER);
         let (p, h) = line.at(x);
         a = (x, p, h);
     }
     if b.2 > 0.0 {
-        let x = boundary(|x| line.violation(x), seed.0, b.0, CURRENT_TOL_A, MAX_ITER);
+        let x = boundary(|x| line.violation(x), seed.0, b.0, tol, MAX_ITER);
         let (p, h) = line.at(x);
         b = (x, p, h);
     }
@@ -183,8 +183,8 @@ fn refine(line: &Line, a: Sample, b: Sample, seed: Sample) -> Sample {
             chosen = cand;
         }
     }
-    if b.0 - a.0 > CURRENT_TOL_A {
-        let (x, _) = brent_min(|x| line.power(x), a.0, b.0, CURRENT_TOL_A, MAX_ITER);
+    if b.0 - a.0 > tol {
+        let (x, _) = brent_min(|x| line.power(x), a.0, b.0, tol, MAX_ITER);
         let (p, h) = line.at(x);
         if h <= 0.0 && p < chosen.1 {
             chosen = (x, p, h);
@@ -195,12 +195,20 @@ fn refine(line: &Line, a: Sample, b: Sample, seed: Sample) -> Sample {
 
 /// Bracket half-width of the warm-started solve, A.
 const WARM_BRACKET_A: f64 = 2.0;
+/// Tolerance on i_dm of the warm-started solve, A: the reference solve's, so that both
+/// agree to rounding (a coarser one saved no time: Brent's parabolic steps converge fast).
+const WARM_TOL_A: f64 = CURRENT_TOL_A;
 
 /// P7 started from a nearby solution's i_dm (as when sweeping torque along a loss-map
 /// column): Brent on a small bracket around the guess, accepted only when its minimum is
 /// interior to the bracket or on a constraint boundary; otherwise (or when the guess is
 /// infeasible) the global [`min_loss`] decides. Same answer, about a third of the work.
-pub fn min_loss_near(m: &Machine, torque_nm: f64, speed_rad_s: f64, i_dm_guess: f64) -> Option<OperatingPoint> {
+pub fn min_loss_near(
+    m: &Machine,
+    torque_nm: f64,
+    speed_rad_s: f64,
+    i_dm_guess: f64,
+) -> Option<OperatingPoint> {
     if !(torque_nm.is_finite() && speed_rad_s.is_finite() && i_dm_guess.is_finite()) {
         return None;
     }
@@ -213,16 +221,26 @@ pub fn min_loss_near(m: &Machine, torque_nm: f64, speed_rad_s: f64, i_dm_guess: 
         let (p, h) = line.at(x);
         (x, p, h)
     };
-    let seed = sample(i_dm_guess);
-    if seed.2 > 0.0 {
-        return min_loss(m, torque_nm, speed_rad_s);
-    }
     let a = sample(i_dm_guess - WARM_BRACKET_A);
     let b = sample(i_dm_guess + WARM_BRACKET_A);
-    let chosen = refine(&line, a, b, seed);
+    let mut seed = sample(i_dm_guess);
+    if seed.2 > 0.0 {
+        // On a constraint boundary the guess may sit just outside; either bracket end will do.
+        match [a, b]
+            .into_iter()
+            .filter(|s| s.2 <= 0.0)
+            .min_by(|x, y| x.1.total_cmp(&y.1))
+        {
+            Some(s) => seed = s,
+            None => {
+                return min_loss(m, torque_nm, speed_rad_s);
+            }
+        }
+    }
+    let chosen = refine(&line, a, b, seed, WARM_TOL_A);
     // A minimum at a feasible bracket end may continue outside the bracket.
-    let at_free_end = (a.2 <= 0.0 && (chosen.0 - a.0).abs() < 1e3 * CURRENT_TOL_A)
-        || (b.2 <= 0.0 && (chosen.0 - b.0).abs() < 1e3 * CURRENT_TOL_A);
+    let at_free_end = (a.2 <= 0.0 && (chosen.0 - a.0).abs() < 10.0 * WARM_TOL_A)
+        || (b.2 <= 0.0 && (chosen.0 - b.0).abs() < 10.0 * WARM_TOL_A);
     if at_free_end {
         return min_loss(m, torque_nm, speed_rad_s);
     }

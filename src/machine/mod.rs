@@ -24,8 +24,8 @@ mod min_loss;
 mod model;
 
 pub use boundaries::{
-    boundaries_at, boundary_curves, classify, max_speed, speed_is_feasible, torque_range,
-    BoundaryCurves, SpeedBoundaries,
+    boundaries_at, boundaries_from, boundaries_in_range, boundary_curves, classify, max_speed,
+    speed_is_feasible, torque_range, BoundaryCurves, SpeedBoundaries,
 };
 pub use loss_map::{LossMap, LossMapError, LossMapPoint};
 pub use min_loss::{min_loss, min_loss_near};

@@ -89,7 +89,7 @@ pub fn efficiency(mechanical_power_w: f64, electrical_power_w: f64) -> f64 {
 pub(crate) struct Probe {
     /// v_d i_d + v_q i_q, W: the power into the machine terminals.
     pub terminal_power_w: f64,
-    /// max(‖i‖/I_max, ‖u‖/U_max) − 1: ≤ 0 where eq (7) holds (+∞ with no bus voltage).
+    /// max(‖i‖²/I_max², ‖u‖²/U_max²) − 1: ≤ 0 where eq (7) holds (+∞ with no bus voltage).
     pub violation: f64,
 }
 
@@ -201,12 +201,16 @@ impl Machine {
         let (i_d, i_q) = self.terminal_currents(i_dm, i_qm, speed);
         let (v_d, v_q) = self.terminal_voltages(i_dm, i_qm, i_d, i_q, speed);
         let p = v_d * i_d + v_q * i_q;
-        let current = (i_d * i_d + i_q * i_q).sqrt() / m.current_limit_a;
+        // Squared ratios: same sign as the ratios themselves, smooth, and two square
+        // roots cheaper (this is the innermost loop of every search).
+        let i_max = m.current_limit_a;
+        let current = (i_d * i_d + i_q * i_q) / (i_max * i_max);
         let violation = match self.bus_current(p) {
             Some(i_bus) => {
                 let v_bus = self.battery.open_circuit_voltage_v
                     - self.battery.internal_resistance_ohm * i_bus;
-                let duty = (v_d * v_d + v_q * v_q).sqrt() / (v_bus * m.duty_limit);
+                let u_max = v_bus * m.duty_limit;
+                let duty = (v_d * v_d + v_q * v_q) / (u_max * u_max);
                 current.max(duty) - 1.0
             }
             None => f64::INFINITY,
