@@ -20,11 +20,15 @@ use std::ptr;
 const INSTANCE_MAGIC: u64 = 0x5245_4745_4e42_4c44; // "REGENBLD"
 const STATE_MAGIC: u64 = 0x5245_4745_4e53_5441; // "REGENSTA"
 
+/// `repr(C)` so that `magic` is the first 8 bytes, readable before the pointer is trusted.
+#[repr(C)]
 struct Handle {
     magic: u64,
     instance: Instance<CoSim>,
 }
 
+/// `repr(C)` for the same reason as [`Handle`].
+#[repr(C)]
 struct StateHandle {
     magic: u64,
     state: FmuState,
@@ -48,10 +52,15 @@ unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut Handle> {
     if c.is_null() {
         return None;
     }
-    // SAFETY: by the contract above `c` points to a live `Handle`; the magic check catches
-    // handles already freed through fmi2FreeInstance while their memory is still mapped.
-    let h = unsafe { &mut *(c as *mut Handle) };
-    (h.magic == INSTANCE_MAGIC).then_some(h)
+    // SAFETY: by the contract `c` points to at least 8 readable bytes (a live `Handle`
+    // starts with its magic, repr(C)); read as a plain u64 before any reference is made, so
+    // a pointer to some other object of the host (an FMU state, a buffer) is refused.
+    let magic = unsafe { ptr::read_unaligned(c as *const u64) };
+    if magic != INSTANCE_MAGIC {
+        return None;
+    }
+    // SAFETY: the magic says `c` is a live Handle made by fmi2Instantiate.
+    Some(unsafe { &mut *(c as *mut Handle) })
 }
 
 /// Runs `f` on the instance, catching panics.
@@ -246,7 +255,28 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Err(_) => ptr::null_mut(), // already logged
         }
     }));
-    result.unwrap_or(ptr::null_mut())
+    result.unwrap_or_else(|payload| {
+        let text = panic_text(payload.as_ref());
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: FMI calling contract for the strings.
+            let name = unsafe { text_or_empty(instanceName) };
+            sink(functions, &name)(
+                Status::Fatal,
+                "logStatusFatal",
+                &format!("fmi2Instantiate: internal error (panic): {text}"),
+            )
+        }));
+        ptr::null_mut()
+    })
+}
+
+/// [`text`], empty for NULL.
+///
+/// # Safety
+/// As for [`text`].
+unsafe fn text_or_empty(p: fmi2String) -> String {
+    // SAFETY: forwarded contract.
+    unsafe { text(p) }.unwrap_or_default()
 }
 
 /// # Safety
@@ -257,8 +287,17 @@ pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     let Some(h) = (unsafe { handle(c) }) else {
         return;
     };
-    if h.instance.check(Call::FreeInstance) != Status::OK {
-        return;
+    let legal = catch_unwind(AssertUnwindSafe(|| h.instance.check(Call::FreeInstance)));
+    match legal {
+        Ok(Status::OK) => {}
+        Ok(_) => return, // illegal in this state: logged, nothing freed
+        // A panic while checking: the instance is in an unknown state, so it is freed.
+        Err(payload) => {
+            let text = panic_text(payload.as_ref());
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                h.instance.fatal(Call::FreeInstance, &text)
+            }));
+        }
     }
     h.magic = 0;
     // SAFETY: `c` came from Box::into_raw in fmi2Instantiate and is freed exactly once
@@ -528,9 +567,13 @@ unsafe fn state_handle<'a>(s: fmi2FMUstate) -> Option<&'a mut StateHandle> {
     if s.is_null() {
         return None;
     }
-    // SAFETY: per the contract `s` points to a live StateHandle.
-    let h = unsafe { &mut *(s as *mut StateHandle) };
-    (h.magic == STATE_MAGIC).then_some(h)
+    // SAFETY: as in [`handle`]: the first 8 bytes are read as a u64 before trusting `s`.
+    let magic = unsafe { ptr::read_unaligned(s as *const u64) };
+    if magic != STATE_MAGIC {
+        return None;
+    }
+    // SAFETY: the magic says `s` is a live StateHandle made by this FMU.
+    Some(unsafe { &mut *(s as *mut StateHandle) })
 }
 
 fn new_state(state: FmuState) -> fmi2FMUstate {

@@ -67,13 +67,27 @@ impl FmuState {
                 "serialized FMU state version {version}, this FMU reads version {FMU_STATE_VERSION}"
             ));
         }
+        // Only the phases an FMU state can be taken in (fmi2GetFMUstate is legal there and
+        // this FMU enters them): never startAndEnd, fatal, or the asynchronous
+        // stepInProgress/stepCanceled, from which the instance could not even be freed.
         let state = *State::ALL
             .get(usize::from(bytes[8]))
-            .filter(|s| !matches!(s, State::StartAndEnd | State::Fatal))
+            .filter(|s| Call::GetFMUstate.is_legal_in(**s) && !s.is_asynchronous())
             .ok_or_else(|| format!("serialized FMU state has invalid phase {}", bytes[8]))?;
         let flags = bytes[9];
+        if flags & !3 != 0 {
+            return Err(format!(
+                "serialized FMU state has invalid flags {flags:#04x}"
+            ));
+        }
         let start_time = f64::from_le_bytes(bytes[10..18].try_into().expect("8 bytes"));
         let stop = f64::from_le_bytes(bytes[18..26].try_into().expect("8 bytes"));
+        if !start_time.is_finite() || (flags & 2 != 0 && !(stop.is_finite() && stop >= start_time))
+        {
+            return Err(format!(
+                "serialized FMU state has invalid times: start {start_time}, stop {stop}"
+            ));
+        }
         Ok(FmuState {
             state,
             start_time,
@@ -100,6 +114,21 @@ pub struct Instance<M: FmuModel> {
     sink: LogSink,
     /// Enabled flag per `M::log_categories()` entry.
     enabled: Vec<bool>,
+}
+
+/// Test-only (cargo feature `panic-probe`, never in the shipped build): an instance whose
+/// name contains the word `panic-probe:<fmi2 function name>` (words split at blanks and
+/// commas) panics inside that function, after its state check, so the tests can show that
+/// no panic crosses the C boundary.
+#[cfg(feature = "panic-probe")]
+fn panic_probe(instance_name: &str, call: Call) {
+    let word = format!("panic-probe:{}", call.name());
+    if instance_name
+        .split(|c: char| c.is_whitespace() || c == ',')
+        .any(|w| w == word)
+    {
+        panic!("panic-probe: forced panic in {}", call.name());
+    }
 }
 
 macro_rules! enter {
@@ -131,6 +160,8 @@ impl<M: FmuModel> Instance<M> {
         if name.is_empty() {
             return fail("instanceName is empty".into());
         }
+        #[cfg(feature = "panic-probe")]
+        panic_probe(name, Call::Instantiate);
         let expected = M::guid();
         if guid != expected {
             return fail(format!(
@@ -212,6 +243,8 @@ impl<M: FmuModel> Instance<M> {
         if self.enabled("logCalls") {
             (self.sink)(Status::OK, "logCalls", call.name());
         }
+        #[cfg(feature = "panic-probe")]
+        panic_probe(&self.name, call);
         Ok(())
     }
 
@@ -332,7 +365,7 @@ impl<M: FmuModel> Instance<M> {
 
     pub fn reset(&mut self) -> Status {
         enter!(self, Call::Reset);
-        self.model = self.instantiated.clone();
+        self.model.reset_to(&self.instantiated);
         self.state = State::Instantiated;
         self.start_time = 0.0;
         self.stop_time = None;

@@ -7,7 +7,7 @@
 //!   `regenblend::cosim::CoSim` through the variable table of `model_description`);
 //! - [`instance`]: the generic instance logic in safe Rust (argument checks, dispatch,
 //!   logging, FMU states), testable without C;
-//! - `exports`: the 34 exported `fmi2*` functions, the only `unsafe` code, each call
+//! - [`exports`]: the 34 exported `fmi2*` functions, the only `unsafe` code, each call
 //!   wrapped in `catch_unwind`.
 
 pub mod fmi2;
@@ -16,4 +16,4 @@ pub mod model;
 pub mod state_machine;
 pub mod uri;
 
-mod exports;
+pub mod exports;

@@ -21,6 +21,12 @@ pub trait FmuModel: Clone + 'static {
     fn instantiate(resource_dir: Option<&Path>) -> Result<Self, String>;
     /// Checks the parameter set as a whole (after individual values were accepted).
     fn check_parameters(&self) -> Result<(), String>;
+    /// fmi2Reset: becomes `instantiated` (the model as fmi2Instantiate made it). A model
+    /// may keep what it built from the fixed parameters when they are unchanged, so a reset
+    /// does not rebuild it (the loss table takes seconds).
+    fn reset_to(&mut self, instantiated: &Self) {
+        *self = instantiated.clone();
+    }
     /// Builds what depends on the fixed parameters and evaluates the outputs.
     fn prepare(&mut self) -> Result<(), String>;
     /// Sets the time and the initial state (SOC, zero energies).
@@ -68,6 +74,25 @@ impl FmuModel for CoSim {
         } else {
             Err(problems.join("; "))
         }
+    }
+
+    fn reset_to(&mut self, instantiated: &Self) {
+        // Same fixed parameters (the tunable strategy may differ): restore the instantiated
+        // values into this model, which keeps its built machine model and tables
+        // (CoSim::prepare reuses them when only the strategy changed). Otherwise a plain
+        // copy, built again when initialization ends.
+        let same_fixed = CoSimParams {
+            strategy: self.params.strategy,
+            ..instantiated.params
+        } == self.params;
+        if self.is_prepared() && same_fixed {
+            let mut trial = self.clone();
+            if CoSim::restore_state(&mut trial, &instantiated.save_state()).is_ok() {
+                *self = trial;
+                return;
+            }
+        }
+        *self = instantiated.clone();
     }
 
     fn prepare(&mut self) -> Result<(), String> {

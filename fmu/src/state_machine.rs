@@ -49,6 +49,12 @@ impl State {
         }
     }
 
+    /// The states of asynchronous stepping, which this FMU never enters
+    /// (`canRunAsynchronuously="false"`).
+    pub fn is_asynchronous(self) -> bool {
+        matches!(self, State::StepInProgress | State::StepCanceled)
+    }
+
     /// Whether the values of a completed initialization are present.
     pub fn is_initialized(self) -> bool {
         matches!(
