@@ -59,12 +59,24 @@ fn main() {
             black_box(min_loss(&m, black_box(t), black_box(w)));
         }
     });
-    report("P7 exact solve (per solve, random T, ω)", points.len() as f64, "ns", &batches, "< 2000 ns");
+    report(
+        "P7 exact solve (per solve, random T, ω)",
+        points.len() as f64,
+        "ns",
+        &batches,
+        "< 2000 ns",
+    );
 
     let v = repeat(7, || {
         black_box(LossMap::build(&m, 1.0, 5.0).unwrap());
     });
-    report("loss map 1 N·m × 5 rad/s, whole region", 1.0, "ms", &v, "< 100 ms");
+    report(
+        "loss map 1 N·m × 5 rad/s, whole region",
+        1.0,
+        "ms",
+        &v,
+        "< 100 ms",
+    );
 
     let v = repeat(7, || {
         for k in 0..200 {
@@ -88,8 +100,20 @@ fn main() {
         report(&format!("blender build ({name})"), 1.0, "ms", &v, "");
         let b = Blender::new(&p, settings).unwrap();
         let v = repeat(5, || {
-            black_box(run_study(&p, &b, &schedules, &Strategy::ALL, StrategyIvReading::RegionOnly));
+            black_box(run_study(
+                &p,
+                &b,
+                &schedules,
+                &Strategy::ALL,
+                StrategyIvReading::RegionOnly,
+            ));
         });
-        report(&format!("study 4 schedules × 5 strategies ({name})"), 1.0, "ms", &v, "< 1000 ms (exact)");
+        report(
+            &format!("study 4 schedules × 5 strategies ({name})"),
+            1.0,
+            "ms",
+            &v,
+            "< 1000 ms (exact)",
+        );
     }
 }

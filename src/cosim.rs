@@ -7,7 +7,10 @@
 //! state of charge and the energies over a communication step with the inputs held
 //! (zero-order hold), which is exactly the left-rectangle rule the drive-schedule study uses.
 
-use crate::blend::{BlendSettings, Blender, Strategy};
+use crate::axle::AxleParams;
+use crate::blend::{
+    blend_rear_axle, BlendSettings, Blender, BrakedAxle, FrictionMode, RegenLimit, Strategy,
+};
 use crate::machine::Region;
 use crate::params::{Params, Validate};
 use serde::{Deserialize, Serialize};
@@ -33,6 +36,12 @@ pub struct CoSimParams {
     pub motoring_limit: MotoringLimit,
     /// Which reading of strategy IV applies.
     pub strategy_iv_reading: StrategyIvReading,
+    /// Which wheels the machine brakes (all, or the rear axle with the seed 001 optimiser).
+    pub braked_axle: BrakedAxle,
+    /// With the rear axle: friction blended by wire, or a fixed share β of the demand.
+    pub friction_mode: FrictionMode,
+    /// The rear-axle optimiser's vehicle and regen-system parameters (seed 001).
+    pub axle: AxleParams,
 }
 
 impl Default for CoSimParams {
@@ -45,6 +54,9 @@ impl Default for CoSimParams {
             table_speed_step_rad_s: 5.0,
             motoring_limit: MotoringLimit::default(),
             strategy_iv_reading: StrategyIvReading::default(),
+            braked_axle: BrakedAxle::default(),
+            friction_mode: FrictionMode::default(),
+            axle: AxleParams::default(),
         }
     }
 }
@@ -66,6 +78,12 @@ impl CoSimParams {
 impl Validate for CoSimParams {
     fn problems(&self) -> Vec<String> {
         let mut p = self.ev.problems();
+        p.extend(
+            self.axle
+                .problems()
+                .into_iter()
+                .map(|e| format!("axle.{e}")),
+        );
         for (name, v) in [
             ("table_torque_step_nm", self.table_torque_step_nm),
             ("table_speed_step_rad_s", self.table_speed_step_rad_s),
@@ -126,6 +144,14 @@ pub struct Outputs {
     pub p4_torque_nm: f64,
     /// P6: torque of maximum regenerative current at the current speed, N·m.
     pub p6_torque_nm: f64,
+    /// Rear axle: the electric braking force the axle optimiser allows, N.
+    pub regen_force_limit_n: f64,
+    /// Rear axle: regen deceleration delivered by the machine, m/s².
+    pub regen_decel_m_s2: f64,
+    /// Rear axle: regenerated power of seed 001 eq 7 at that deceleration, W.
+    pub axle_regen_power_w: f64,
+    /// What limited the electric braking.
+    pub regen_limit: RegenLimit,
 }
 
 impl Default for Outputs {
@@ -148,6 +174,10 @@ impl Default for Outputs {
             p2_torque_nm: 0.0,
             p4_torque_nm: 0.0,
             p6_torque_nm: 0.0,
+            regen_force_limit_n: 0.0,
+            regen_decel_m_s2: 0.0,
+            axle_regen_power_w: 0.0,
+            regen_limit: RegenLimit::NotApplicable,
         }
     }
 }
@@ -169,6 +199,8 @@ pub struct Totals {
     pub unmet_drive_energy_j: f64,
     /// Distance travelled, m.
     pub distance_m: f64,
+    /// Rear axle: ∫ P_R dt of seed 001 eq 8, J.
+    pub axle_regen_energy_j: f64,
 }
 
 /// The co-simulation model: one instance per FMU instance, no shared state.
@@ -245,19 +277,39 @@ impl CoSim {
             return;
         };
         let i = &self.inputs;
-        let r = blender.blend_with(
-            self.params.strategy,
-            self.params.strategy_iv_reading,
-            i.speed_m_s,
-            i.brake_demand_n,
-            i.drive_demand_n,
-        );
+        let p = &self.params;
+        let (r, friction_torque, axle) = match p.braked_axle {
+            BrakedAxle::AllWheels => {
+                let r = blender.blend_with(
+                    p.strategy,
+                    p.strategy_iv_reading,
+                    i.speed_m_s,
+                    i.brake_demand_n,
+                    i.drive_demand_n,
+                );
+                (r, r.friction_torque_wheel_nm, None)
+            }
+            BrakedAxle::RearAxle => {
+                let a = blend_rear_axle(
+                    blender,
+                    &p.axle,
+                    p.friction_mode,
+                    p.strategy,
+                    p.strategy_iv_reading,
+                    i.speed_m_s,
+                    i.brake_demand_n,
+                    i.drive_demand_n,
+                );
+                let wheel_radius = p.ev.vehicle.wheel_radius_m;
+                (a.blend, a.friction_force_n * wheel_radius, Some(a))
+            }
+        };
         let pt = &r.point;
         let [p1, p2, p4, p6] = r.boundaries;
         self.outputs = Outputs {
             machine_speed_rad_s: r.machine_speed_rad_s,
             machine_torque_nm: r.machine_torque_nm,
-            friction_torque_wheel_nm: r.friction_torque_wheel_nm,
+            friction_torque_wheel_nm: friction_torque,
             battery_current_a: pt.bus_current_a,
             bus_voltage_v: pt.bus_voltage_v,
             battery_power_w: pt.electrical_power_w,
@@ -272,6 +324,10 @@ impl CoSim {
             p2_torque_nm: p2,
             p4_torque_nm: p4,
             p6_torque_nm: p6,
+            regen_force_limit_n: axle.map_or(0.0, |a| a.regen_force_limit_n),
+            regen_decel_m_s2: axle.map_or(0.0, |a| a.regen_decel_m_s2),
+            axle_regen_power_w: axle.map_or(0.0, |a| a.regen_power_w),
+            regen_limit: axle.map_or(RegenLimit::NotApplicable, |a| a.limit),
         };
     }
 
@@ -298,6 +354,7 @@ impl CoSim {
             * h;
         t.unmet_drive_energy_j += o.unmet_drive_force_n * self.inputs.speed_m_s * h;
         t.distance_m += self.inputs.speed_m_s * h;
+        t.axle_regen_energy_j += o.axle_regen_power_w * h;
         t.time_s += h;
     }
 }

@@ -7,7 +7,7 @@
 //! each parameter records that path in `param_path`.
 
 use crate::{Causality, Initial, Range, Type, Value, Variability, Variable};
-use regenblend::blend::{Strategy, StrategyIvReading};
+use regenblend::blend::{BrakedAxle, FrictionMode, RegenLimit, Strategy, StrategyIvReading};
 use regenblend::cosim::{CoSim, LossModel, MotoringLimit};
 use regenblend::machine::Region;
 use regenblend::params::GearLossWhenBraking;
@@ -143,14 +143,72 @@ pub static REGION: EnumType = EnumType {
     ],
 };
 
+/// Which wheels the machine brakes.
+pub static BRAKED_AXLE: EnumType = EnumType {
+    name: "BrakedAxle",
+    description: "Which wheels the machine brakes",
+    items: &[
+        ("all_wheels", "all wheels (seed 000's vehicle)"),
+        (
+            "rear_axle",
+            "the rear axle only, bounded by the rear-axle optimiser (seed 001)",
+        ),
+    ],
+};
+
+/// Friction-brake mode with the rear axle.
+pub static FRICTION_MODE: EnumType = EnumType {
+    name: "FrictionMode",
+    description: "How the friction brakes act when the machine brakes the rear axle",
+    items: &[
+        (
+            "blended_by_wire",
+            "friction fills exactly what the machine leaves of the demand",
+        ),
+        (
+            "fixed_share",
+            "friction is a fixed share beta of the demand; regen adds on top (seed 001)",
+        ),
+    ],
+};
+
+/// What limited the electric braking.
+pub static REGEN_LIMIT: EnumType = EnumType {
+    name: "RegenLimit",
+    description: "What limited the electric braking at this step (rear-axle mode)",
+    items: &[
+        ("not_applicable", "all-wheel mode, or no brake demand"),
+        (
+            "axle_load",
+            "rear-axle load under load transfer (seed 001 eqs 11, 16-17)",
+        ),
+        ("power_cap", "the regenerated-power cap (seed 001 eq 9)"),
+        (
+            "speed_window",
+            "outside the regen speed window (seed 001 eq 10)",
+        ),
+        (
+            "drivability",
+            "the drivability tolerance (eq 12), or the demand itself when blended",
+        ),
+        (
+            "machine",
+            "the machine (P2) or the strategy gave less than allowed",
+        ),
+    ],
+};
+
 /// Every enumeration type, in TypeDefinitions order.
-pub static TYPES: [&EnumType; 6] = [
+pub static TYPES: [&EnumType; 9] = [
     &STRATEGY,
     &STRATEGY_IV_READING,
     &LOSS_MODEL,
     &MOTORING_LIMIT,
     &GEAR_LOSS_WHEN_BRAKING,
     &REGION,
+    &BRAKED_AXLE,
+    &FRICTION_MODE,
+    &REGEN_LIMIT,
 ];
 
 /// Log categories (name, description). Errors and fatal errors are enabled at
@@ -258,6 +316,45 @@ pub fn region_value(r: Region) -> i32 {
         Region::NonRegenerativeLowSpeed => 3,
         Region::NonRegenerativeHighSpeed => 4,
         Region::Infeasible => 5,
+    }
+}
+
+pub fn braked_axle_value(b: BrakedAxle) -> i32 {
+    match b {
+        BrakedAxle::AllWheels => 1,
+        BrakedAxle::RearAxle => 2,
+    }
+}
+
+pub fn braked_axle_from(v: i32) -> Result<BrakedAxle, String> {
+    [BrakedAxle::AllWheels, BrakedAxle::RearAxle]
+        .into_iter()
+        .find(|b| braked_axle_value(*b) == v)
+        .ok_or_else(|| format!("no braked-axle option {v}"))
+}
+
+pub fn friction_mode_value(f: FrictionMode) -> i32 {
+    match f {
+        FrictionMode::BlendedByWire => 1,
+        FrictionMode::FixedShare => 2,
+    }
+}
+
+pub fn friction_mode_from(v: i32) -> Result<FrictionMode, String> {
+    [FrictionMode::BlendedByWire, FrictionMode::FixedShare]
+        .into_iter()
+        .find(|f| friction_mode_value(*f) == v)
+        .ok_or_else(|| format!("no friction mode {v}"))
+}
+
+pub fn regen_limit_value(r: RegenLimit) -> i32 {
+    match r {
+        RegenLimit::NotApplicable => 1,
+        RegenLimit::AxleLoad => 2,
+        RegenLimit::PowerCap => 3,
+        RegenLimit::SpeedWindow => 4,
+        RegenLimit::Drivability => 5,
+        RegenLimit::Machine => 6,
     }
 }
 
@@ -563,6 +660,44 @@ pub static VARIABLES: &[Variable<CoSim>] = &[
         "P6: torque of maximum regenerative current at the current speed",
         p6_torque_nm
     ),
+    output!(
+        117,
+        "axle.regen_force_limit",
+        "N",
+        ALL_INPUTS,
+        "Rear axle: electric braking force the rear-axle optimiser allows (seed 001 eqs 9-12)",
+        regen_force_limit_n
+    ),
+    output!(
+        118,
+        "axle.regen_decel",
+        "m/s2",
+        ALL_INPUTS,
+        "Rear axle: regen deceleration delivered by the machine (a_R, seed 001)",
+        regen_decel_m_s2
+    ),
+    output!(
+        119,
+        "axle.regen_power",
+        "W",
+        ALL_INPUTS,
+        "Rear axle: regenerated power P_R of seed 001 eq 7 at the delivered a_R",
+        axle_regen_power_w
+    ),
+    Variable {
+        name: "axle.regen_limit",
+        vr: 120,
+        causality: Causality::Output,
+        variability: Variability::Discrete,
+        initial: Some(Initial::Calculated),
+        ty: Type::Enumeration(&REGEN_LIMIT),
+        description: "What limited the electric braking (axle load, power cap, speed window, drivability, machine)",
+        param_path: None,
+        depends_on: ALL_INPUTS,
+        initial_depends_on: None,
+        get: |m: &CoSim| Value::Integer(regen_limit_value(m.outputs().regen_limit)),
+        set: None,
+    },
     // ---- integrated outputs
     total!(
         150,
@@ -605,6 +740,14 @@ pub static VARIABLES: &[Variable<CoSim>] = &[
         unmet_drive_energy_j
     ),
     total!(155, "distance", "m", &[], "Distance travelled", distance_m),
+    total!(
+        156,
+        "energy.axle_regen",
+        "J",
+        &[],
+        "Rear axle: regenerated energy of seed 001 eq 8, integral of P_R dt",
+        axle_regen_energy_j
+    ),
     // ---- parameters: Table I (seed 000)
     parameter!(
         1000,
@@ -887,10 +1030,154 @@ pub static VARIABLES: &[Variable<CoSim>] = &[
         strategy_iv_reading_from,
         strategy_iv_reading
     ),
+    // ---- parameters: rear axle (seed 001)
+    enum_parameter!(
+        1050,
+        "braked_axle",
+        Variability::Fixed,
+        BRAKED_AXLE,
+        "braked_axle",
+        "Which wheels the machine brakes: all, or the rear axle with the seed 001 optimiser",
+        braked_axle_value,
+        braked_axle_from,
+        braked_axle
+    ),
+    enum_parameter!(
+        1051,
+        "friction_mode",
+        Variability::Fixed,
+        FRICTION_MODE,
+        "friction_mode",
+        "With the rear axle: friction blended by wire, or a fixed share beta of the demand",
+        friction_mode_value,
+        friction_mode_from,
+        friction_mode
+    ),
+    parameter!(
+        1052,
+        "axle.mass",
+        "kg",
+        Range::Positive,
+        "axle.mass_kg",
+        "M, vehicle mass of the rear-axle model; decelerations are forces / M (seed 001 eqs 6-8)",
+        axle.mass_kg
+    ),
+    parameter!(
+        1053,
+        "axle.cog_height",
+        "m",
+        Range::Positive,
+        "axle.cog_height_m",
+        "h, height of the centre of gravity (seed 001 eqs 6-8)",
+        axle.cog_height_m
+    ),
+    parameter!(
+        1054,
+        "axle.wheelbase",
+        "m",
+        Range::Positive,
+        "axle.wheelbase_m",
+        "c + d, wheelbase (seed 001 eqs 6-8)",
+        axle.wheelbase_m
+    ),
+    parameter!(
+        1055,
+        "axle.static_rear_load_fraction",
+        "1",
+        Range::PositiveFraction,
+        "axle.static_rear_load_fraction",
+        "c/(c+d), static share of the weight on the rear axle",
+        axle.static_rear_load_fraction
+    ),
+    parameter!(
+        1056,
+        "axle.regen_power_limit",
+        "W",
+        Range::Positive,
+        "axle.regen_power_limit_w",
+        "P_Rmax, regenerated-power cap (seed 001 eq 9)",
+        axle.regen_power_limit_w
+    ),
+    parameter!(
+        1057,
+        "axle.regen_efficiency",
+        "1",
+        Range::PositiveFraction,
+        "axle.regen_efficiency",
+        "epsilon_R, regeneration efficiency (seed 001 eqs 7-9)",
+        axle.regen_efficiency
+    ),
+    parameter!(
+        1058,
+        "axle.min_regen_speed",
+        "m/s",
+        Range::NonNegative,
+        "axle.min_regen_speed_m_s",
+        "v_min, lowest speed with regen (seed 001 eq 10)",
+        axle.min_regen_speed_m_s
+    ),
+    parameter!(
+        1059,
+        "axle.max_regen_speed",
+        "m/s",
+        Range::Positive,
+        "axle.max_regen_speed_m_s",
+        "v_max, highest speed with regen (seed 001 eq 10)",
+        axle.max_regen_speed_m_s
+    ),
+    parameter!(
+        1060,
+        "axle.nonlinear_tolerance",
+        "1",
+        Range::Positive,
+        "axle.nonlinear_tolerance",
+        "eta_nonlinear, drivability tolerance: total deceleration up to eta times the demand (eqs 12-13)",
+        axle.nonlinear_tolerance
+    ),
+    parameter!(
+        1061,
+        "axle.friction_share",
+        "1",
+        Range::Fraction,
+        "axle.friction_share",
+        "beta, friction share of the demand in fixed-share mode",
+        axle.friction_share
+    ),
+    parameter!(
+        1062,
+        "axle.gravity",
+        "m/s2",
+        Range::Positive,
+        "axle.gravity_m_s2",
+        "g in the rear-axle model",
+        axle.gravity_m_s2
+    ),
 ];
 
 /// `CoSimParams` fields deliberately not exposed, with the reason.
-pub const NOT_EXPOSED: &[(&str, &str)] = &[(
-    "ev.options.derivative_scheme",
-    "only used to derive the demands from a speed trace, which happens outside the FMU",
-)];
+pub const NOT_EXPOSED: &[(&str, &str)] = &[
+    (
+        "ev.options.derivative_scheme",
+        "only used to derive the demands from a speed trace, which happens outside the FMU",
+    ),
+    (
+        "axle.drivability_reference",
+        "the FMU's demand is the brake_demand input at each instant (the current-demand reading)",
+    ),
+    (
+        "axle.desired_decel_g",
+        "defines the library's braking event; in the FMU the demand is the brake_demand input",
+    ),
+    (
+        "axle.ramp_time_s",
+        "defines the library's braking event; in the FMU the demand is the brake_demand input",
+    ),
+    (
+        "axle.initial_speed_m_s",
+        "defines the library's braking event; in the FMU the speed is the speed input",
+    ),
+    (
+        "axle.time_step_s",
+        "the library's Euler step; in the FMU the host chooses the communication step",
+    ),
+];

@@ -23,5 +23,6 @@ pub use event::{
 pub use horizon::{jerk_csv, jerk_study, solve_horizon, HorizonOptions, HorizonSolution, JerkRow};
 pub use model::{AxleParams, DrivabilityReference};
 pub use optimiser::{
-    optimise_step, optimise_step_qp, step_bounds, ActiveLimit, StepBounds, StepSolution,
+    blended_step, optimise_step, optimise_step_qp, step_bounds, ActiveLimit, StepBounds,
+    StepSolution,
 };

@@ -225,8 +225,77 @@ pub fn optimise_step_qp(
     })
 }
 
+/// The regen bound at one step when the friction brakes are blended by wire, i.e. fill
+/// exactly what regen leaves of the demand: a_F = a_desired − a_R, so the total deceleration
+/// a_T = a_desired is fixed and eq 7 becomes linear in a_R,
+/// `P_R = ε_R M h v/(g(c+d)) (g c/h − a_desired) a_R`.
+///
+/// Then a_R ≤ a_desired (regen never brakes harder than asked), a_R ≤ P_Rmax / (that
+/// slope) (eq 9), zero outside the speed window (eq 10), and zero once a_desired alone
+/// unloads the rear axle (eq 11 with a_T = a_desired). `Drivability` here reports that
+/// the demand itself is the bound (tolerance 1: blended braking never over-brakes).
+pub fn blended_step(p: &AxleParams, speed_m_s: f64, desired_decel_m_s2: f64) -> StepSolution {
+    let a_d = desired_decel_m_s2;
+    let headroom = p.rear_unload_decel_m_s2() - a_d;
+    let (a, active) = if !p.in_speed_window(speed_m_s) {
+        (0.0, ActiveLimit::SpeedWindow)
+    } else if a_d.is_nan() || a_d <= 0.0 {
+        (0.0, ActiveLimit::Drivability)
+    } else if headroom <= 0.0 {
+        (0.0, ActiveLimit::AxleLoad)
+    } else {
+        let slope = p.regen_efficiency * p.load_transfer_kg_s2_per_m() * speed_m_s * headroom;
+        let cap = p.regen_power_limit_w / slope;
+        if a_d <= cap {
+            (a_d, ActiveLimit::Drivability)
+        } else {
+            (cap, ActiveLimit::PowerCap)
+        }
+    };
+    StepSolution {
+        regen_decel_m_s2: a,
+        regen_power_w: p.regen_power_w(speed_m_s, a_d - a, a),
+        active,
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn blended_step_is_the_largest_regen_within_cap_and_demand() {
+        let p = AxleParams::default();
+        let mut seen = std::collections::HashSet::new();
+        for iv in 0..40 {
+            for id in 0..40 {
+                let v = 1.0 + iv as f64; // 1..40 m/s, both sides of the window
+                let a_d = 0.75 * id as f64; // 0..29.25 m/s², past g c/h ≈ 28.3
+                let s = blended_step(&p, v, a_d);
+                seen.insert(s.active.name());
+                let a = s.regen_decel_m_s2;
+                assert!(a >= 0.0 && a <= a_d + 1e-12, "v {v} a_d {a_d}: {s:?}");
+                assert!(
+                    s.regen_power_w <= p.regen_power_limit_w * (1.0 + 1e-12),
+                    "{s:?}"
+                );
+                // Brute force: no larger a_R on a fine grid satisfies every constraint.
+                if p.in_speed_window(v) && a_d < p.rear_unload_decel_m_s2() {
+                    for k in 1..=400 {
+                        let b = a_d * k as f64 / 400.0;
+                        let ok = p.regen_power_w(v, a_d - b, b) <= p.regen_power_limit_w;
+                        if ok {
+                            assert!(b <= a + 1e-9, "v {v} a_d {a_d}: {b} feasible above {a}");
+                        }
+                    }
+                } else {
+                    assert_eq!(a, 0.0);
+                }
+            }
+        }
+        for name in ["speed_window", "power_cap", "drivability", "axle_load"] {
+            assert!(seen.contains(name), "{name} never active: {seen:?}");
+        }
+    }
+
     use super::*;
 
     #[test]

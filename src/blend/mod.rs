@@ -60,7 +60,9 @@ pub enum StrategyIvReading {
 }
 
 mod blender;
+mod rear_axle;
 
 pub use blender::{
     BlendError, BlendResult, BlendSettings, Blender, BoundaryTable, LossModel, MotoringLimit,
 };
+pub use rear_axle::{blend_rear_axle, BrakedAxle, FrictionMode, RearAxleResult, RegenLimit};
