@@ -641,11 +641,15 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
             if status != Status::OK {
                 return status;
             }
-            if FMUstate.is_null() {
+            // NULL: nothing to free (FMI 2.0 §2.1.8, "the function call is ignored").
+            if FMUstate.is_null() || (*FMUstate).is_null() {
                 return Status::OK;
             }
             let Some(h) = state_handle(*FMUstate) else {
-                return Status::OK; // NULL: nothing to free (FMI 2.0 §2.1.8)
+                return i.reject(
+                    Call::FreeFMUstate,
+                    "*FMUstate is not a state of this FMU (already freed, or foreign)",
+                );
             };
             h.magic = 0;
             // SAFETY: the pointer came from Box::into_raw in new_state; the magic is cleared
