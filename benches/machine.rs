@@ -116,4 +116,111 @@ fn main() {
             "< 1000 ms (exact)",
         );
     }
+    resolution_tradeoff(&p);
+}
+
+/// Loss-map resolution against cost and accuracy (issue 7): build time, memory, |Δi_bus|
+/// against exact P7 on a dense check grid that never coincides with the nodes, and the
+/// change in UDDS Wh/mile against the exact loss model.
+fn resolution_tradeoff(p: &Params) {
+    let m = Machine::new(p.machine, p.battery);
+    let w_max = max_speed(&m);
+    // Check grid: 0.37 N·m × 1.93 rad/s offsets from zero, inside the capability region.
+    let mut checks = Vec::new();
+    let mut w = 0.7;
+    while w < w_max {
+        if let Some((lo, hi)) = regenblend::machine::torque_range(&m, w) {
+            let mut t = lo + 0.37;
+            while t < hi {
+                if let Some(op) = min_loss(&m, t, w) {
+                    checks.push((t, w, op.bus_current_a));
+                }
+                t += 3.7;
+            }
+        }
+        w += 19.3;
+    }
+    let udds = [schedule::builtin("udds").unwrap()];
+    let exact_blender = Blender::new(
+        p,
+        BlendSettings {
+            loss_model: LossModel::Exact,
+            ..BlendSettings::default()
+        },
+    )
+    .unwrap();
+    let exact_rows = run_study(
+        p,
+        &exact_blender,
+        &udds,
+        &[Strategy::ElectricAsRequested, Strategy::Optimal],
+        StrategyIvReading::RegionOnly,
+    );
+    println!(
+        "\nloss-map resolution vs cost and accuracy ({} check points; UDDS Wh/mile Δ against exact P7)",
+        checks.len()
+    );
+    println!(
+        "{:>14} {:>10} {:>10} {:>10} {:>12} {:>12} {:>12} {:>12}",
+        "T × ω step",
+        "nodes",
+        "build ms",
+        "MB",
+        "max|Δi| A",
+        "mean|Δi| A",
+        "ΔWh/mi II %",
+        "ΔWh/mi opt %"
+    );
+    for (dt, dw) in [
+        (0.5, 2.5),
+        (1.0, 5.0),
+        (2.0, 5.0),
+        (2.0, 10.0),
+        (4.0, 10.0),
+        (5.0, 20.0),
+        (10.0, 40.0),
+    ] {
+        let v = repeat(3, || {
+            black_box(LossMap::build(&m, dt, dw).unwrap());
+        });
+        let map = LossMap::build(&m, dt, dw).unwrap();
+        let (mut max_err, mut sum, mut n) = (0.0f64, 0.0, 0usize);
+        for &(t, w, i_exact) in &checks {
+            if let Some(pt) = map.lookup(t, w) {
+                let d = (pt.bus_current_a - i_exact).abs();
+                max_err = max_err.max(d);
+                sum += d;
+                n += 1;
+            }
+        }
+        let settings = BlendSettings {
+            loss_model: LossModel::Table,
+            table_torque_step_nm: dt,
+            table_speed_step_rad_s: dw,
+            ..BlendSettings::default()
+        };
+        let b = Blender::new(p, settings).unwrap();
+        let rows = run_study(
+            p,
+            &b,
+            &udds,
+            &[Strategy::ElectricAsRequested, Strategy::Optimal],
+            StrategyIvReading::RegionOnly,
+        );
+        let d = |k: usize| {
+            100.0 * (rows[k].wh_per_mile - exact_rows[k].wh_per_mile) / exact_rows[k].wh_per_mile
+        };
+        let (nt, nw) = map.shape();
+        println!(
+            "{:>14} {:>10} {:>10.1} {:>10.2} {:>12.4} {:>12.5} {:>12.4} {:>12.4}",
+            format!("{dt} × {dw}"),
+            nt * nw,
+            v[v.len() / 2].as_secs_f64() * 1e3,
+            map.memory_bytes() as f64 / 1e6,
+            max_err,
+            sum / n.max(1) as f64,
+            d(0),
+            d(1)
+        );
+    }
 }

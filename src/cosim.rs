@@ -46,14 +46,15 @@ pub struct CoSimParams {
 
 impl Default for CoSimParams {
     fn default() -> Self {
+        let blend = BlendSettings::default();
         Self {
             ev: Params::default(),
-            strategy: Strategy::default(),
-            loss_model: LossModel::default(),
-            table_torque_step_nm: 1.0,
-            table_speed_step_rad_s: 5.0,
-            motoring_limit: MotoringLimit::default(),
-            strategy_iv_reading: StrategyIvReading::default(),
+            strategy: blend.strategy,
+            loss_model: blend.loss_model,
+            table_torque_step_nm: blend.table_torque_step_nm,
+            table_speed_step_rad_s: blend.table_speed_step_rad_s,
+            motoring_limit: blend.motoring_limit,
+            strategy_iv_reading: blend.strategy_iv_reading,
             braked_axle: BrakedAxle::default(),
             friction_mode: FrictionMode::default(),
             axle: AxleParams::default(),

@@ -52,9 +52,15 @@ pub struct BlendSettings {
     pub motoring_limit: MotoringLimit,
     /// Exact P7 per evaluation, or the interpolated table.
     pub loss_model: LossModel,
-    /// Loss-table torque resolution, N·m.
+    /// Loss-table torque resolution, N·m. Default 2.
     pub table_torque_step_nm: f64,
-    /// Loss-table and boundary-table speed resolution, rad/s.
+    /// Loss-table and boundary-table speed resolution, rad/s. Default 10.
+    ///
+    /// The default 2 N·m × 10 rad/s comes from the resolution table of
+    /// `cargo bench --bench machine` (README, "Loss-map resolution"): it builds in about
+    /// 30 ms (the FMU's initialization budget is 50 ms), holds 0.8 MB, interpolates i_bus to
+    /// 0.011 A mean against exact P7, and moves UDDS Wh/mile by 0.04 %; 1 × 5 halves the
+    /// Wh/mile error at three times the build time.
     pub table_speed_step_rad_s: f64,
 }
 
@@ -65,8 +71,8 @@ impl Default for BlendSettings {
             strategy_iv_reading: StrategyIvReading::default(),
             motoring_limit: MotoringLimit::default(),
             loss_model: LossModel::default(),
-            table_torque_step_nm: 1.0,
-            table_speed_step_rad_s: 5.0,
+            table_torque_step_nm: 2.0,
+            table_speed_step_rad_s: 10.0,
         }
     }
 }
@@ -201,7 +207,16 @@ impl Blender {
         }
         let boundaries = match &loss_map {
             Some(map) => BoundaryTable::from_loss_map(map),
-            None => BoundaryTable::build(&machine, crate::machine::max_speed(&machine), step),
+            None => {
+                let max_speed = crate::machine::max_speed(&machine);
+                let rows = (max_speed / step).ceil() + 1.0;
+                if !(rows <= crate::machine::MAX_BOUNDARY_ROWS as f64) {
+                    return Err(LossMapError::TooLarge {
+                        nodes: rows.min(usize::MAX as f64) as usize,
+                    });
+                }
+                BoundaryTable::build(&machine, max_speed, step)
+            }
         };
         Ok(Self {
             boundaries,

@@ -99,6 +99,51 @@ pub fn torque_range(m: &Machine, speed: f64) -> Option<(f64, f64)> {
     Some((lo, hi))
 }
 
+/// As [`torque_range`], starting from a nearby speed's range `prev` (as when sweeping the
+/// speed columns of a loss map): each limit is bracketed by stepping out from its previous
+/// value in doubling steps, so the searches span a few N·m instead of the whole torque axis.
+pub fn torque_range_near(m: &Machine, speed: f64, prev: (f64, f64)) -> Option<(f64, f64)> {
+    let g = |t: f64| violation_at(m, t, speed);
+    let tb = m.torque_bound();
+    // The limit on the side `dir` (+1: upper, −1: lower) near `start`.
+    let limit = |start: f64, dir: f64| -> Option<f64> {
+        let mut step = 1.0;
+        if g(start) <= 0.0 {
+            let mut inside = start;
+            loop {
+                let out = (inside + dir * step).clamp(-tb, tb);
+                if g(out) > 0.0 {
+                    return Some(boundary(g, inside, out, TORQUE_TOL_NM, MAX_ITER));
+                }
+                if out.abs() >= tb {
+                    return Some(out);
+                }
+                inside = out;
+                step *= 2.0;
+            }
+        } else {
+            let mut outside = start;
+            let other = if dir > 0.0 { prev.0 } else { prev.1 };
+            loop {
+                let inside = outside - dir * step;
+                if dir * (inside - other) < 0.0 {
+                    break; // stepped past the whole previous range: search afresh
+                }
+                if g(inside) <= 0.0 {
+                    return Some(boundary(g, inside, outside, TORQUE_TOL_NM, MAX_ITER));
+                }
+                outside = inside;
+                step *= 2.0;
+            }
+            None
+        }
+    };
+    match (limit(prev.0, -1.0), limit(prev.1, 1.0)) {
+        (Some(lo), Some(hi)) if lo <= hi => Some((lo, hi)),
+        _ => torque_range(m, speed),
+    }
+}
+
 /// Solves P1–P6 at one speed.
 pub fn boundaries_at(m: &Machine, speed_rad_s: f64) -> SpeedBoundaries {
     boundaries_in_range(m, speed_rad_s, torque_range(m, speed_rad_s))

@@ -10,7 +10,7 @@
 //! of towards nothing; whether a query point is feasible is decided by the per-column
 //! torque limits, interpolated in speed.
 
-use super::boundaries::{max_speed, torque_range};
+use super::boundaries::{max_speed, torque_range, torque_range_near};
 use super::min_loss::{min_loss, min_loss_near};
 use super::model::{efficiency, Machine, OperatingPoint};
 use std::fmt;
@@ -74,7 +74,7 @@ impl fmt::Display for LossMapError {
                 write!(f, "loss map {name} = {value}: must be finite and > 0")
             }
             LossMapError::TooLarge { nodes } => {
-                write!(f, "loss map of {nodes} nodes exceeds the limit of {MAX_NODES}; coarsen the resolution")
+                write!(f, "a table of {nodes} entries at this resolution exceeds the limit ({MAX_NODES} loss-map nodes, {} boundary rows); coarsen the resolution", MAX_BOUNDARY_ROWS)
             }
             LossMapError::NoCapability => write!(f, "no torque is feasible at zero speed"),
         }
@@ -82,6 +82,9 @@ impl fmt::Display for LossMapError {
 }
 
 impl std::error::Error for LossMapError {}
+
+/// Most speed rows of a boundary table (each costs a P1–P6 solve in exact mode).
+pub const MAX_BOUNDARY_ROWS: usize = 100_000;
 
 /// Upper limit on grid nodes (about 1 GB of table at 3 × f64 per node would be absurd).
 pub const MAX_NODES: usize = 20_000_000;
@@ -123,20 +126,27 @@ impl LossMap {
             return Err(LossMapError::NoCapability);
         }
         let tb = machine.torque_bound();
-        let n_speed = (w_max / speed_step_rad_s).ceil() as usize + 1;
+        // Counted in f64 first: a tiny step must give an error, not an overflow.
         let k_lo = (-tb / torque_step_nm).floor();
-        let n_torque = ((tb / torque_step_nm).ceil() - k_lo) as usize + 1;
-        let nodes_total = n_speed.saturating_mul(n_torque);
-        if nodes_total > MAX_NODES {
-            return Err(LossMapError::TooLarge { nodes: nodes_total });
+        let speeds = (w_max / speed_step_rad_s).ceil() + 1.0;
+        let torques = (tb / torque_step_nm).ceil() - k_lo + 1.0;
+        if !(speeds * torques <= MAX_NODES as f64) {
+            let nodes = (speeds * torques).min(usize::MAX as f64) as usize;
+            return Err(LossMapError::TooLarge { nodes });
         }
+        let (n_speed, n_torque) = (speeds as usize, torques as usize);
+        let nodes_total = n_speed * n_torque;
         let torque_min = k_lo * torque_step_nm;
         let mut column_range = Vec::with_capacity(n_speed);
         let mut nodes = Vec::with_capacity(nodes_total);
         for j in 0..n_speed {
             // The last column sits just inside the maximum speed.
             let w = (j as f64 * speed_step_rad_s).min(w_max * (1.0 - 1e-9));
-            let (lo, hi) = torque_range(machine, w).ok_or(LossMapError::NoCapability)?;
+            let range = match column_range.last() {
+                Some(&prev) => torque_range_near(machine, w, prev),
+                None => torque_range(machine, w),
+            };
+            let (lo, hi) = range.ok_or(LossMapError::NoCapability)?;
             column_range.push((lo, hi));
             let node = |t: f64| {
                 min_loss(machine, t, w)
@@ -303,5 +313,42 @@ impl OperatingPoint {
     /// v_d i_d + v_q i_q = T ω + W_copper + W_iron, W: the power into the terminals.
     pub fn terminal_power(&self) -> f64 {
         self.mechanical_power_w + self.copper_loss_w + self.iron_loss_w
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::Params;
+
+    #[test]
+    fn absurd_resolutions_are_errors_not_panics() {
+        let p = Params::default();
+        let m = Machine::new(p.machine, p.battery);
+        for (t, w) in [
+            (1e-300, 5.0),
+            (1.0, 1e-300),
+            (f64::MIN_POSITIVE, f64::MIN_POSITIVE),
+            (1e-3, 1e-3),
+        ] {
+            match LossMap::build(&m, t, w) {
+                Err(LossMapError::TooLarge { nodes }) => assert!(nodes > MAX_NODES),
+                other => panic!("{t} × {w}: {other:?}"),
+            }
+        }
+        for (t, w) in [
+            (0.0, 5.0),
+            (1.0, -1.0),
+            (f64::NAN, 5.0),
+            (1.0, f64::INFINITY),
+        ] {
+            assert!(
+                matches!(
+                    LossMap::build(&m, t, w),
+                    Err(LossMapError::BadResolution { .. })
+                ),
+                "{t} × {w}"
+            );
+        }
     }
 }

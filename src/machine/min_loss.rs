@@ -20,6 +20,16 @@ use crate::numeric::{boundary, brent_min};
 const SCAN_POINTS: usize = 25;
 /// Absolute tolerance on i_dm, A.
 const CURRENT_TOL_A: f64 = 1e-7;
+/// Absolute tolerance on i_dm when minimising the terminal power, A. The power is a sum of
+/// terms of order |v||i| ≈ 1e5 W computed with rounding noise of ≈ 1e-11 W, and its
+/// curvature in i_dm is of order 1 W/A², so differences below √(1e-11) ≈ 3e-6 A are noise:
+/// asking Brent for less only buys golden-section steps on rounding. The loss error of a
+/// 1e-5 A miss is ½ f'' δ² ≈ 1e-10 W. (Constraint boundaries, found by root finding on a
+/// well-conditioned violation, keep [`CURRENT_TOL_A`].)
+const POWER_MIN_TOL_A: f64 = 1e-5;
+/// Step used to test the slope of the power at a constraint boundary, A (above the
+/// rounding noise of the power, below anything that matters for the loss).
+const SLOPE_PROBE_A: f64 = 1e-4;
 const MAX_ITER: usize = 100;
 
 /// The i_dm range that can satisfy ‖i_dq‖ ≤ I_max at torque `torque_nm`: the terminal
@@ -165,6 +175,7 @@ type Sample = (f64, f64, f64);
 fn refine(line: &Line, a: Sample, b: Sample, seed: Sample, tol: f64) -> Sample {
     // Move infeasible bracket ends onto the constraint boundary.
     let (mut a, mut b) = (a, b);
+    let (a_moved, b_moved) = (a.2 > 0.0, b.2 > 0.0);
     if a.2 > 0.0 {
         let x = boundary(|x| line.violation(x), seed.0, a.0, tol, MAX_ITER);
         let (p, h) = line.at(x);
@@ -183,8 +194,14 @@ fn refine(line: &Line, a: Sample, b: Sample, seed: Sample, tol: f64) -> Sample {
             chosen = cand;
         }
     }
-    if b.0 - a.0 > tol {
-        let (x, _) = brent_min(|x| line.power(x), a.0, b.0, tol, MAX_ITER);
+    // A minimum on a constraint boundary (field weakening: the voltage limit) is common;
+    // Brent would creep towards it by golden sections. If the power rises from a moved
+    // end into the bracket, that end is the constrained minimum (f is convex along the
+    // short bracket), and the search is done.
+    let rises_from = |end: Sample, inward: f64| line.power(end.0 + inward * SLOPE_PROBE_A) >= end.1;
+    let at_boundary = (a_moved && rises_from(a, 1.0)) || (b_moved && rises_from(b, -1.0));
+    if !at_boundary && b.0 - a.0 > POWER_MIN_TOL_A {
+        let (x, _) = brent_min(|x| line.power(x), a.0, b.0, POWER_MIN_TOL_A, MAX_ITER);
         let (p, h) = line.at(x);
         if h <= 0.0 && p < chosen.1 {
             chosen = (x, p, h);

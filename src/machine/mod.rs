@@ -25,8 +25,8 @@ mod model;
 
 pub use boundaries::{
     boundaries_at, boundaries_from, boundaries_in_range, boundary_curves, classify, max_speed,
-    speed_is_feasible, torque_range, BoundaryCurves, SpeedBoundaries,
+    speed_is_feasible, torque_range, torque_range_near, BoundaryCurves, SpeedBoundaries,
 };
-pub use loss_map::{LossMap, LossMapError, LossMapPoint};
+pub use loss_map::{LossMap, LossMapError, LossMapPoint, MAX_BOUNDARY_ROWS, MAX_NODES};
 pub use min_loss::{min_loss, min_loss_near};
 pub use model::{efficiency, Infeasibility, Machine, OperatingPoint};
