@@ -118,8 +118,8 @@ pub struct Instance<M: FmuModel> {
 
 /// Test-only (cargo feature `panic-probe`, never in the shipped build): an instance whose
 /// name contains the word `panic-probe:<fmi2 function name>` (words split at blanks and
-/// commas) panics inside that function, after its state check, so the tests can show that
-/// no panic crosses the C boundary.
+/// commas) panics inside that function (in whatever state it is called), so the tests can
+/// show that no panic crosses the C boundary.
 #[cfg(feature = "panic-probe")]
 fn panic_probe(instance_name: &str, call: Call) {
     let word = format!("panic-probe:{}", call.name());
@@ -234,6 +234,8 @@ impl<M: FmuModel> Instance<M> {
 
     /// Checks that `call` is legal in the current state and logs the call.
     fn enter(&self, call: Call) -> Result<(), Status> {
+        #[cfg(feature = "panic-probe")]
+        panic_probe(&self.name, call);
         if !call.is_legal_in(self.state) {
             return Err(self.reject(
                 call,
@@ -243,8 +245,6 @@ impl<M: FmuModel> Instance<M> {
         if self.enabled("logCalls") {
             (self.sink)(Status::OK, "logCalls", call.name());
         }
-        #[cfg(feature = "panic-probe")]
-        panic_probe(&self.name, call);
         Ok(())
     }
 
