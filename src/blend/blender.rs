@@ -210,7 +210,7 @@ impl Blender {
             None => {
                 let max_speed = crate::machine::max_speed(&machine);
                 let rows = (max_speed / step).ceil() + 1.0;
-                if !(rows <= crate::machine::MAX_BOUNDARY_ROWS as f64) {
+                if rows.is_nan() || rows > crate::machine::MAX_BOUNDARY_ROWS as f64 {
                     return Err(LossMapError::TooLarge {
                         nodes: rows.min(usize::MAX as f64) as usize,
                     });

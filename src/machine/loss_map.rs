@@ -130,7 +130,7 @@ impl LossMap {
         let k_lo = (-tb / torque_step_nm).floor();
         let speeds = (w_max / speed_step_rad_s).ceil() + 1.0;
         let torques = (tb / torque_step_nm).ceil() - k_lo + 1.0;
-        if !(speeds * torques <= MAX_NODES as f64) {
+        if (speeds * torques).is_nan() || speeds * torques > MAX_NODES as f64 {
             let nodes = (speeds * torques).min(usize::MAX as f64) as usize;
             return Err(LossMapError::TooLarge { nodes });
         }

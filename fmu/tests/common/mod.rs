@@ -100,7 +100,11 @@ pub fn guid() -> CString {
 }
 
 /// fmi2Instantiate with `callbacks(log)`; NULL on failure.
-pub fn instantiate(name: &str, resources: &CString, functions: &fmi2CallbackFunctions) -> fmi2Component {
+pub fn instantiate(
+    name: &str,
+    resources: &CString,
+    functions: &fmi2CallbackFunctions,
+) -> fmi2Component {
     let name = CString::new(name).unwrap();
     let guid = guid();
     // SAFETY: every string is NUL-terminated and outlives the call; `functions` is valid
@@ -132,7 +136,10 @@ pub fn vr(name: &str) -> u32 {
 pub unsafe fn initialize(c: fmi2Component) {
     // SAFETY: forwarded contract.
     unsafe {
-        assert_eq!(fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0), Status::OK);
+        assert_eq!(
+            fmi2SetupExperiment(c, fmi2False, 0.0, 0.0, fmi2False, 0.0),
+            Status::OK
+        );
         assert_eq!(fmi2EnterInitializationMode(c), Status::OK);
         assert_eq!(fmi2ExitInitializationMode(c), Status::OK);
     }
