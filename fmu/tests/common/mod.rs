@@ -1,7 +1,7 @@
 //! Shared host for the C-boundary tests: the FMU's exported functions are called exactly as
 //! a C host calls them, with the variadic logger of `regenblend-fmu-testhost` (C) recording
 //! every message into a [`Log`].
-#![allow(dead_code)] // each test binary uses its own subset
+#![allow(dead_code, unused_imports)] // each test binary uses its own subset
 
 pub use regenblend_fmu::exports::*;
 pub use regenblend_fmu::fmi2::*;
