@@ -112,6 +112,23 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
+    /// Parameter sweep on every core: gear ratio × battery resistance × strategy over all
+    /// schedules (one loss map per parameter pair), with a progress bar on a terminal.
+    Sweep {
+        /// Gear ratios ξ_g (comma separated).
+        #[arg(long, value_delimiter = ',', default_values_t = [6.0, 7.0, 8.125, 9.0, 10.0, 11.0])]
+        gear_ratios: Vec<f64>,
+        /// Battery internal resistances R_bat, Ω (comma separated).
+        #[arg(long, value_delimiter = ',', default_values_t = [0.0124, 0.0247, 0.05, 0.1])]
+        battery_resistances: Vec<f64>,
+        /// Worker threads (default: every core).
+        #[arg(long)]
+        threads: Option<usize>,
+        #[arg(long, value_enum, default_value = "table")]
+        loss_model: LossModelArg,
+        #[arg(long, default_value = "out")]
+        out: PathBuf,
+    },
     /// Print the parameter set in force (Table I unless --params) as TOML, a template to edit.
     Params,
     /// The wheel demand of eq (10) over a schedule as CSV (time_s,speed_m_s,drive_force_n,brake_force_n).
@@ -186,6 +203,20 @@ fn run(cli: Cli) -> Result<(), String> {
             jerk,
             out,
         } => axle_cmd(axle_params.as_deref(), &jerk, &out),
+        Command::Sweep {
+            gear_ratios,
+            battery_resistances,
+            threads,
+            loss_model,
+            out,
+        } => sweep(
+            &params,
+            &gear_ratios,
+            &battery_resistances,
+            threads,
+            loss_model.into(),
+            &out,
+        ),
         Command::Params => {
             print!("{}", params::to_toml(&params));
             Ok(())
@@ -767,5 +798,125 @@ fn axle_cmd(path: Option<&Path>, jerks: &[f64], out: &Path) -> Result<(), String
         }
         write(&out.join("axle_jerk.csv"), &axle::jerk_csv(&rows))?;
     }
+    Ok(())
+}
+
+fn sweep(
+    params: &Params,
+    gears: &[f64],
+    resistances: &[f64],
+    threads: Option<usize>,
+    loss_model: LossModel,
+    out: &Path,
+) -> Result<(), String> {
+    use std::io::{IsTerminal, Write};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    use std::sync::Mutex;
+    make_dir(out)?;
+    let schedules: Vec<Schedule> = schedule::BUILTIN
+        .iter()
+        .map(|n| schedule::builtin(n).map_err(|e| e.to_string()))
+        .collect::<Result<_, _>>()?;
+    let cases: Vec<Params> = gears
+        .iter()
+        .flat_map(|&g| {
+            resistances.iter().map(move |&r| {
+                let mut p = *params;
+                p.vehicle.gear_ratio = g;
+                p.battery.internal_resistance_ohm = r;
+                p
+            })
+        })
+        .collect();
+    for p in &cases {
+        let problems = params::Validate::problems(p);
+        if !problems.is_empty() {
+            return Err(problems.join("; "));
+        }
+    }
+    let workers = threads
+        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()))
+        .clamp(1, cases.len().max(1));
+    let settings = BlendSettings {
+        loss_model,
+        ..BlendSettings::default()
+    };
+    let next = AtomicUsize::new(0);
+    let done = AtomicUsize::new(0);
+    let results: Mutex<Vec<(usize, Result<Vec<StudyRow>, String>)>> = Mutex::new(Vec::new());
+    let tty = std::io::stderr().is_terminal();
+    let t0 = Instant::now();
+    std::thread::scope(|scope| {
+        for _ in 0..workers {
+            scope.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::Relaxed);
+                let Some(p) = cases.get(k) else { break };
+                let rows = Blender::new(p, settings)
+                    .map(|b| {
+                        study::run_study(
+                            p,
+                            &b,
+                            &schedules,
+                            &Strategy::ALL,
+                            settings.strategy_iv_reading,
+                        )
+                    })
+                    .map_err(|e| e.to_string());
+                results
+                    .lock()
+                    .expect("no worker panics while holding the lock")
+                    .push((k, rows));
+                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+                if tty {
+                    let width = 40;
+                    let filled = width * n / cases.len();
+                    let mut err = std::io::stderr().lock();
+                    let _ = write!(
+                        err,
+                        "\r[{}{}] {n}/{} parameter sets, {:.1} s",
+                        "#".repeat(filled),
+                        " ".repeat(width - filled),
+                        cases.len(),
+                        t0.elapsed().as_secs_f64()
+                    );
+                    let _ = err.flush();
+                }
+            });
+        }
+    });
+    let elapsed = t0.elapsed().as_secs_f64();
+    if tty {
+        eprintln!();
+    }
+    let mut results = results.into_inner().expect("workers finished");
+    results.sort_by_key(|(k, _)| *k);
+    let mut csv = String::from("gear_ratio,battery_resistance_ohm,schedule,strategy,wh_per_mile,regenerated_energy_j,friction_energy_j,unmet_drive_energy_j\n");
+    let mut runs = 0usize;
+    for (k, rows) in results {
+        let p = &cases[k];
+        for r in rows? {
+            runs += 1;
+            csv.push_str(&format!(
+                "{},{},{},{},{:.6},{:.3},{:.3},{:.3}\n",
+                p.vehicle.gear_ratio,
+                p.battery.internal_resistance_ohm,
+                r.schedule,
+                r.strategy,
+                r.wh_per_mile,
+                r.regenerated_energy_j,
+                r.friction_energy_j,
+                r.unmet_drive_energy_j
+            ));
+        }
+    }
+    write(&out.join("sweep.csv"), &csv)?;
+    println!(
+        "sweep: {} parameter sets × {} schedules × {} strategies = {runs} study runs on {workers} threads in {elapsed:.2} s: {:.1} parameter sets/s, {:.0} study runs/s",
+        cases.len(),
+        schedules.len(),
+        Strategy::ALL.len(),
+        cases.len() as f64 / elapsed,
+        runs as f64 / elapsed
+    );
     Ok(())
 }
