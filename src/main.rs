@@ -801,6 +801,9 @@ fn axle_cmd(path: Option<&Path>, jerks: &[f64], out: &Path) -> Result<(), String
     Ok(())
 }
 
+/// One parameter set's study rows, or why it could not be run.
+type SweepRows = Result<Vec<StudyRow>, String>;
+
 fn sweep(
     params: &Params,
     gears: &[f64],
@@ -843,7 +846,7 @@ fn sweep(
     };
     let next = AtomicUsize::new(0);
     let done = AtomicUsize::new(0);
-    let results: Mutex<Vec<(usize, Result<Vec<StudyRow>, String>)>> = Mutex::new(Vec::new());
+    let results: Mutex<Vec<(usize, SweepRows)>> = Mutex::new(Vec::new());
     let tty = std::io::stderr().is_terminal();
     let t0 = Instant::now();
     std::thread::scope(|scope| {
