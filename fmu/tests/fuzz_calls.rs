@@ -203,7 +203,11 @@ fn may_set(v: &Variable<CoSim>, phase: Phase) -> bool {
         && v.variability != Variability::Constant;
     writable
         && match phase {
-            Phase::Instantiated => matches!(v.initial, Some(Initial::Exact | Initial::Approx)),
+            // Inputs have no `initial` attribute (§2.2.7) but a start value, like exact.
+            Phase::Instantiated => {
+                matches!(v.initial, Some(Initial::Exact | Initial::Approx))
+                    || v.causality == Causality::Input
+            }
             Phase::InitializationMode => {
                 v.initial == Some(Initial::Exact) || v.causality == Causality::Input
             }

@@ -423,7 +423,8 @@ macro_rules! input {
             vr: $vr,
             causality: Causality::Input,
             variability: Variability::Continuous,
-            initial: Some(Initial::Exact),
+            // FMI 2.0 §2.2.7: `initial` is not allowed for inputs (they carry a start value).
+            initial: None,
             ty: real($unit, Range::NonNegative),
             description: $desc,
             param_path: None,
