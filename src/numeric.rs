@@ -132,6 +132,21 @@ pub fn boundary(
     xi
 }
 
+/// Locates `x` on the uniform grid 0, h, 2h, … of `n ≥ 2` nodes whose last node is clamped
+/// to `last`: the cell's lower node index and the weight of its upper node, in [0, 1].
+#[inline]
+pub fn grid_cell(x: f64, h: f64, last: f64, n: usize) -> (usize, f64) {
+    let j = ((x / h).max(0.0).floor() as usize).min(n.saturating_sub(2));
+    let x0 = j as f64 * h;
+    let x1 = ((j + 1) as f64 * h).min(last);
+    let f = if x1 > x0 {
+        ((x - x0) / (x1 - x0)).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (j, f)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,6 +1,7 @@
 //! SVG plots for the command-line tool (plotters, SVG backend only: no font or image
 //! libraries needed). Each function writes one figure.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -47,6 +48,33 @@ fn bounds(series: &[Series]) -> ((f64, f64), (f64, f64)) {
     (pad(xr), pad(yr))
 }
 
+type Area<'a> = DrawingArea<SVGBackend<'a>, plotters::coord::Shift>;
+type Chart<'a, 'b> = ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+type DrawError = DrawingAreaErrorKind<std::io::Error>;
+
+/// A white canvas with a caption, labelled axes and a mesh over the given ranges.
+fn axes<'a, 'b>(
+    root: &'a Area<'b>,
+    caption: &str,
+    x_label: &str,
+    y_label: &str,
+    (x, y): (std::ops::Range<f64>, std::ops::Range<f64>),
+) -> Result<Chart<'a, 'b>, DrawError> {
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(root)
+        .caption(caption, ("sans-serif", 21))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(65)
+        .build_cartesian_2d(x, y)?;
+    chart
+        .configure_mesh()
+        .x_desc(x_label)
+        .y_desc(y_label)
+        .draw()?;
+    Ok(chart)
+}
+
 /// Lines and scatter series on one pair of axes.
 pub fn xy_chart(
     path: &Path,
@@ -58,20 +86,7 @@ pub fn xy_chart(
     let ((x0, x1), (y0, y1)) = bounds(series);
     let root = SVGBackend::new(path, (1000, 700)).into_drawing_area();
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 22))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut chart = axes(&root, title, x_label, y_label, (x0..x1, y0..y1)).map_err(|e| err(&e))?;
     for (k, s) in series.iter().enumerate() {
         let color = PALETTE[k % PALETTE.len()];
         let pts = s
@@ -130,21 +145,9 @@ pub fn heat_map(
     }]);
     let root = SVGBackend::new(path, (1000, 700)).into_drawing_area();
     let err = |e: &dyn std::fmt::Display| format!("{}: {e}", path.display());
-    root.fill(&WHITE).map_err(|e| err(&e))?;
     let caption = format!("{title}  (colour: {vmin:.3} … {vmax:.3}, blue → red)");
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption, ("sans-serif", 20))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(65)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| err(&e))?;
-    chart
-        .configure_mesh()
-        .x_desc(x_label)
-        .y_desc(y_label)
-        .draw()
-        .map_err(|e| err(&e))?;
+    let mut chart =
+        axes(&root, &caption, x_label, y_label, (x0..x1, y0..y1)).map_err(|e| err(&e))?;
     let span = (vmax - vmin).max(1e-300);
     chart
         .draw_series(cells.iter().filter(|c| c.2.is_finite()).map(|&(x, y, v)| {

@@ -9,7 +9,7 @@ use crate::machine::{
     boundaries_at, boundaries_from, classify, min_loss, LossMap, LossMapError, LossMapPoint,
     Machine, Region, SpeedBoundaries,
 };
-use crate::numeric::brent_min;
+use crate::numeric::{brent_min, grid_cell};
 use crate::params::{ModelOptions, Params, VehicleParams};
 use crate::vehicle::{
     machine_speed_rad_s, machine_torque_for_wheel_force, wheel_force_for_machine_torque,
@@ -129,15 +129,7 @@ impl BoundaryTable {
         if !(speed >= 0.0 && speed <= self.max_speed) {
             return [0.0; 4];
         }
-        let s = speed / self.speed_step;
-        let j = (s.floor() as usize).min(self.rows.len().saturating_sub(2));
-        let w0 = j as f64 * self.speed_step;
-        let w1 = ((j + 1) as f64 * self.speed_step).min(self.max_speed);
-        let f = if w1 > w0 {
-            ((speed - w0) / (w1 - w0)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
+        let (j, f) = grid_cell(speed, self.speed_step, self.max_speed, self.rows.len());
         let (a, b) = (self.rows[j], self.rows[(j + 1).min(self.rows.len() - 1)]);
         std::array::from_fn(|k| a[k] + f * (b[k] - a[k]))
     }

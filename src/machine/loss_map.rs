@@ -13,6 +13,7 @@
 use super::boundaries::{max_speed, torque_range, torque_range_near};
 use super::min_loss::{min_loss, min_loss_near};
 use super::model::{efficiency, Machine, OperatingPoint};
+use crate::numeric::grid_cell;
 use std::fmt;
 
 /// An interpolated operating point: the electrical quantities of eqs (4)–(9).
@@ -216,16 +217,7 @@ impl LossMap {
     /// Locates ω: column index and weight of the next column.
     #[inline]
     fn speed_cell(&self, speed: f64) -> (usize, f64) {
-        let s = (speed / self.speed_step).max(0.0);
-        let j = (s.floor() as usize).min(self.n_speed - 2);
-        let w0 = j as f64 * self.speed_step;
-        let w1 = ((j + 1) as f64 * self.speed_step).min(self.max_speed);
-        let f = if w1 > w0 {
-            ((speed - w0) / (w1 - w0)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        (j, f)
+        grid_cell(speed, self.speed_step, self.max_speed, self.n_speed)
     }
 
     /// The feasible torque range at `speed`, interpolated between columns; None beyond
