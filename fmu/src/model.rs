@@ -9,6 +9,32 @@ use std::path::Path;
 /// The name of the parameter file inside the FMU's `resources/` folder.
 pub const PARAMETER_FILE: &str = "params.toml";
 
+/// The dotted paths of the parameters the complete file (`CoSimParams::default()` as TOML)
+/// has and `text` lacks. `text` has already been parsed and validated by `params::load`.
+pub fn missing_parameters(text: &str) -> Result<Vec<String>, String> {
+    fn walk(full: &toml::Table, given: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+        for (key, value) in full {
+            let path = if prefix.is_empty() {
+                key.clone()
+            } else {
+                format!("{prefix}.{key}")
+            };
+            match (value, given.get(key)) {
+                (toml::Value::Table(f), Some(toml::Value::Table(g))) => walk(f, g, &path, out),
+                (_, None) => out.push(path),
+                _ => {}
+            }
+        }
+    }
+    let given: toml::Table = text.parse().map_err(|e| format!("invalid TOML: {e}"))?;
+    let full: toml::Table = regenblend::params::to_toml(&CoSimParams::default())
+        .parse()
+        .map_err(|e| format!("the default parameters do not parse back: {e}"))?;
+    let mut out = Vec::new();
+    walk(&full, &given, "", &mut out);
+    Ok(out)
+}
+
 /// A model the generic FMI 2.0 Co-Simulation layer ([`crate::instance::Instance`]) can run.
 pub trait FmuModel: Clone + 'static {
     /// The interface table (value references, types, accessors).
@@ -64,6 +90,17 @@ impl FmuModel for CoSim {
         let path = dir.join(PARAMETER_FILE);
         let params: CoSimParams =
             regenblend::params::load(&path).map_err(|e| format!("parameter file {e}"))?;
+        let missing = std::fs::read_to_string(&path)
+            .map_err(|e| format!("parameter file {}: cannot read: {e}", path.display()))
+            .and_then(|text| missing_parameters(&text))?;
+        if !missing.is_empty() {
+            return Err(format!(
+                "parameter file {}: missing {}: every parameter must be given (the shipped \
+                 resources/{PARAMETER_FILE} lists them all), none silently takes its default",
+                path.display(),
+                missing.join(", ")
+            ));
+        }
         CoSim::new(params).map_err(|e| format!("parameter file {}: {e}", path.display()))
     }
 

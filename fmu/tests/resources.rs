@@ -1,0 +1,159 @@
+//! The parameter file `resources/params.toml` (read by fmi2Instantiate through
+//! fmuResourceLocation): when it is missing, unreadable, malformed, holds a bad value or
+//! lacks a parameter, fmi2Instantiate returns NULL and logs one error naming the file and
+//! the problem; no default is ever taken silently.
+
+mod common;
+
+use common::*;
+use std::ffi::CString;
+
+/// fmi2Instantiate with `uri`; the error messages it logged (asserting it failed).
+fn refused(uri: &CString) -> Vec<String> {
+    let log = Log::new();
+    let functions = callbacks(&log);
+    let c = instantiate("resources", uri, &functions);
+    if !c.is_null() {
+        // SAFETY: a live instance, freed once.
+        unsafe { fmi2FreeInstance(c) };
+        panic!("fmi2Instantiate accepted {uri:?}");
+    }
+    let errors: Vec<String> = log
+        .all()
+        .into_iter()
+        .filter(|e| e.status == 3)
+        .map(|e| e.message)
+        .collect();
+    assert_eq!(errors.len(), 1, "{errors:?}");
+    assert!(errors[0].starts_with("fmi2Instantiate: "), "{errors:?}");
+    errors
+}
+
+fn assert_names(errors: &[String], file: &std::path::Path, problem: &str) {
+    let file = file.display().to_string();
+    assert!(
+        errors[0].contains(&file) && errors[0].contains(problem),
+        "{file} / {problem} not in {errors:?}"
+    );
+}
+
+#[test]
+fn the_shipped_file_instantiates() {
+    let r = Resources::default_params("res-ok");
+    let log = Log::new();
+    let functions = callbacks(&log);
+    let c = instantiate("resources", &r.uri(), &functions);
+    assert!(!c.is_null(), "{:?}", log.all());
+    // SAFETY: a live instance, freed once.
+    unsafe { fmi2FreeInstance(c) };
+    assert!(log.is_empty());
+}
+
+#[test]
+fn a_missing_folder_or_file_is_named() {
+    let r = Resources::empty("res-missing");
+    assert_names(
+        &refused(&r.uri()),
+        &r.dir.join("params.toml"),
+        "cannot read",
+    );
+    let gone = r.dir.join("no such folder");
+    assert_names(
+        &refused(&file_uri(&gone)),
+        &gone.join("params.toml"),
+        "cannot read",
+    );
+}
+
+#[test]
+fn an_unreadable_file_is_named() {
+    let r = Resources::empty("res-unreadable");
+    let path = r.dir.join("params.toml");
+    // A folder where the file should be cannot be read, even by root.
+    std::fs::create_dir(&path).unwrap();
+    assert_names(&refused(&r.uri()), &path, "cannot read");
+    std::fs::remove_dir(&path).unwrap();
+    // Without read permission (only meaningful when not running as root).
+    std::fs::write(&path, model_description::default_params_toml()).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o000)).unwrap();
+    if std::fs::read(&path).is_err() {
+        assert_names(&refused(&r.uri()), &path, "cannot read");
+    }
+    std::fs::set_permissions(&path, std::fs::Permissions::from_mode(0o644)).unwrap();
+}
+
+#[test]
+fn malformed_text_bad_values_unknown_and_missing_fields_are_named() {
+    let r = Resources::empty("res-malformed");
+    let path = r.dir.join("params.toml");
+    let full = model_description::default_params_toml();
+    let cases: Vec<(String, &str)> = vec![
+        ("this is = not toml [".into(), "invalid TOML"),
+        (
+            full.replace("current_limit_a = ", "current_limit_a = -"),
+            "current_limit_a = -",
+        ),
+        (
+            full.replace("initial_soc = ", "initial_soc = 7.0 #"),
+            "initial_soc = 7",
+        ),
+        (
+            full.replace("pole_pairs = ", "pole_pairs = \"four\" #"),
+            "pole_pairs",
+        ),
+        (
+            format!("{full}\nnot_a_parameter = 1.0\n"),
+            "not_a_parameter",
+        ),
+        (
+            full.replace("strategy = ", "strategy = \"fastest\" #"),
+            "fastest",
+        ),
+        (String::new(), "missing"),
+        (
+            full.lines()
+                .filter(|l| !l.starts_with("gear_ratio"))
+                .collect::<Vec<_>>()
+                .join("\n"),
+            "missing ev.vehicle.gear_ratio",
+        ),
+    ];
+    for (text, problem) in cases {
+        std::fs::write(&path, &text).unwrap();
+        assert_names(&refused(&r.uri()), &path, problem);
+    }
+}
+
+#[test]
+fn resource_locations_that_are_not_local_files_are_named() {
+    for uri in [
+        "http://example.com/resources",
+        "file://server/share",
+        "relative/dir",
+    ] {
+        let errors = refused(&CString::new(uri).unwrap());
+        assert!(errors[0].contains(uri), "{errors:?}");
+    }
+    // NULL: the parameters have nowhere to come from.
+    let log = Log::new();
+    let functions = callbacks(&log);
+    let name = CString::new("resources").unwrap();
+    let guid = guid();
+    // SAFETY: NUL-terminated strings and callbacks that outlive the call; NULL resources.
+    let c = unsafe {
+        fmi2Instantiate(
+            name.as_ptr(),
+            fmi2CoSimulation,
+            guid.as_ptr(),
+            std::ptr::null(),
+            &functions,
+            fmi2False,
+            fmi2False,
+        )
+    };
+    assert!(c.is_null());
+    assert!(log.all()[0]
+        .message
+        .contains("no fmuResourceLocation given"));
+}
