@@ -164,6 +164,11 @@ pub struct BlendResult {
     pub boundaries: [f64; 4],
 }
 
+/// Half-width of the first search for the optimal strategy's torque around P6, N·m.
+const LOCAL_BRACKET_NM: f64 = 2.0;
+/// Tolerance on the optimal strategy's torque, N·m.
+const OPTIMAL_TORQUE_TOL_NM: f64 = 1e-6;
+
 /// Why a blender cannot be built.
 pub type BlendError = LossMapError;
 
@@ -333,7 +338,7 @@ impl Blender {
     }
 
     /// The braking torque in [t_lo, 0] of least bus current (the optimal strategy).
-    fn least_current_torque(&self, t_lo: f64, speed: f64) -> f64 {
+    fn least_current_torque(&self, t_lo: f64, speed: f64, p6_guess: f64) -> f64 {
         if t_lo >= 0.0 {
             return 0.0;
         }
@@ -341,14 +346,39 @@ impl Blender {
             self.losses(t, speed)
                 .map_or(f64::INFINITY, |p| p.bus_current_a)
         };
-        let (mut best_t, mut best_i) = brent_min(current, t_lo, 0.0, 1e-6, 100);
-        for t in [t_lo, 0.0] {
-            let i = current(t);
-            if i < best_i {
-                (best_t, best_i) = (t, i);
+        let best_of = |(t, i): (f64, f64), ends: &[f64]| {
+            ends.iter().fold((t, i), |(bt, bi), &e| {
+                let ie = current(e);
+                if ie < bi {
+                    (e, ie)
+                } else {
+                    (bt, bi)
+                }
+            })
+        };
+        // The tabulated P6 is the minimiser up to interpolation in speed: search a small
+        // bracket around it first, and the whole interval only if the minimum sits on an
+        // edge of that bracket that is not an end of [t_lo, 0].
+        let g = p6_guess.clamp(t_lo, 0.0);
+        let (a, b) = (
+            (g - LOCAL_BRACKET_NM).max(t_lo),
+            (g + LOCAL_BRACKET_NM).min(0.0),
+        );
+        if b - a > OPTIMAL_TORQUE_TOL_NM {
+            let (t, i) = best_of(
+                brent_min(current, a, b, OPTIMAL_TORQUE_TOL_NM, 100),
+                &[a, b],
+            );
+            let on_inner_edge = (t == a && a > t_lo) || (t == b && b < 0.0);
+            if !on_inner_edge {
+                return t;
             }
         }
-        best_t
+        best_of(
+            brent_min(current, t_lo, 0.0, OPTIMAL_TORQUE_TOL_NM, 100),
+            &[t_lo, 0.0],
+        )
+        .0
     }
 
     /// Splits the wheel demands at vehicle speed `speed_m_s` (all forces ≥ 0, N). A drive
@@ -418,7 +448,7 @@ impl Blender {
                     (StrategyIvReading::BelowP6, _) if t_cap < p6 => p6,
                     _ => t_cap,
                 },
-                Strategy::Optimal => self.least_current_torque(t_cap, w),
+                Strategy::Optimal => self.least_current_torque(t_cap, w, p6),
             }
         };
 
@@ -426,7 +456,13 @@ impl Blender {
         let point = if beyond_max_speed || w == 0.0 && t_e == 0.0 {
             self.zero_point(t_e, w)
         } else {
-            match self.losses(t_e, w) {
+            // The requested point is usually the one used (motoring, strategy II): reuse it.
+            let used = if t_e == t_req {
+                requested_point
+            } else {
+                self.losses(t_e, w)
+            };
+            match used {
                 Some(p) => p,
                 None if extrapolating && t_e == t_req => self.losses_extrapolated(t_e, w),
                 None => {
