@@ -365,7 +365,7 @@ impl Blender {
             (g + LOCAL_BRACKET_NM).min(0.0),
         );
         if b - a > OPTIMAL_TORQUE_TOL_NM {
-            let (t, i) = best_of(
+            let (t, _) = best_of(
                 brent_min(current, a, b, OPTIMAL_TORQUE_TOL_NM, 100),
                 &[a, b],
             );
