@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs every test on a fresh machine: formatting, lints, the Rust test suite, the FMU
 # build (cargo build --release packs target/fmu/RegenBlend.fmu) and the Python/FMPy suite
-# in a local virtual environment (.venv), which this script creates and fills itself.
+# in a local virtual environment (.venv), which this script creates and fills itself, with
+# the C host under valgrind (installed with apt-get when missing and running as root).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 source scripts/common.sh
@@ -10,11 +11,15 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 step "cargo clippy"
 cargo clippy --workspace --all-targets -- -D warnings
+cargo clippy -p regenblend-fmu --all-targets --features panic-probe -- -D warnings
 step "cargo test (debug)"
 cargo test --workspace
+step "cargo test: panics at the FMI boundary (test-only panic-probe feature)"
+cargo test -p regenblend-fmu --features panic-probe --test panic_probe
 step "cargo build --release (packs the FMU)"
 cargo build --release --workspace
-step "python test environment"
+step "python test environment, C host tools (gcc, valgrind)"
 ensure_venv
+ensure_commands gcc:gcc valgrind:valgrind
 step "pytest (FMPy)"
 .venv/bin/python -m pytest -q tests/python
