@@ -6,6 +6,13 @@
 //! range, NULL array) returns `fmi2Error`, logs why, and leaves the instance exactly as it
 //! was, so the host may continue (FMI 2.0 §2.1.3 allows more: we guarantee no effect).
 //! A failure of the model itself moves the instance to `error` (or `stepFailed` for a step).
+//!
+//! Out-of-range values: every input and every parameter rejects a value outside its range
+//! (the `min`/`max` of modelDescription.xml, and always non-finite values) or an unknown
+//! enumeration item with `fmi2Error` and the message `<name> = <value> <unit> rejected:
+//! allowed range is <range>` (enumerations: `... rejected: <Type> allows 1 (<item>), ...`).
+//! No variable clamps: a clamped input would silently change the energy balance the FMU
+//! integrates. `tests/bad_values.rs` checks this for every variable of the table.
 
 use crate::fmi2::Status;
 use crate::model::FmuModel;
