@@ -116,7 +116,60 @@ fn main() {
             "< 1000 ms (exact)",
         );
     }
+    per_step(&p);
     resolution_tradeoff(&p);
+}
+
+/// The physics of one co-simulation step (Blender::blend) over FTP resampled to 10 Hz,
+/// per loss model and strategy: what the FMU's fmi2DoStep costs beyond the FMI layer.
+fn per_step(p: &Params) {
+    let ftp = schedule::builtin("ftp").unwrap();
+    let mut time_s = Vec::new();
+    let mut speed_m_s = Vec::new();
+    for k in 0..ftp.len() - 1 {
+        for j in 0..10 {
+            let f = j as f64 / 10.0;
+            time_s.push(ftp.time_s[k] + f * (ftp.time_s[k + 1] - ftp.time_s[k]));
+            speed_m_s.push(ftp.speed_m_s[k] + f * (ftp.speed_m_s[k + 1] - ftp.speed_m_s[k]));
+        }
+    }
+    let resampled = schedule::Schedule {
+        name: "ftp10".into(),
+        time_s,
+        speed_m_s,
+    };
+    let trace = regenblend::vehicle::demand_trace(&resampled, &p.vehicle, &p.options);
+    let n = trace.time_s.len();
+    for lm in [LossModel::Table, LossModel::Exact] {
+        let b = Blender::new(
+            p,
+            BlendSettings {
+                loss_model: lm,
+                ..BlendSettings::default()
+            },
+        )
+        .unwrap();
+        for strategy in [Strategy::ElectricAsRequested, Strategy::Optimal] {
+            let v = repeat(5, || {
+                for k in 0..n {
+                    black_box(b.blend_with(
+                        strategy,
+                        StrategyIvReading::RegionOnly,
+                        trace.speed_m_s[k],
+                        trace.brake_force_n[k],
+                        trace.drive_force_n[k],
+                    ));
+                }
+            });
+            report(
+                &format!("blend per step, FTP 10 Hz ({lm:?}, {})", strategy.label()),
+                n as f64,
+                "ns",
+                &v,
+                "exact < 2000 ns (whole FMU step)",
+            );
+        }
+    }
 }
 
 /// Loss-map resolution against cost and accuracy (issue 7): build time, memory, |Δi_bus|

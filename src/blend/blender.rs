@@ -6,8 +6,8 @@
 
 use super::{Strategy, StrategyIvReading};
 use crate::machine::{
-    boundaries_at, boundaries_from, classify, min_loss, LossMap, LossMapError, LossMapPoint,
-    Machine, Region, SpeedBoundaries,
+    boundaries_at, boundaries_from, classify, min_loss, min_loss_near, LossMap, LossMapError,
+    LossMapPoint, Machine, Region, SpeedBoundaries,
 };
 use crate::numeric::{brent_min, grid_cell};
 use crate::params::{ModelOptions, Params, VehicleParams};
@@ -15,6 +15,7 @@ use crate::vehicle::{
     machine_speed_rad_s, machine_torque_for_wheel_force, wheel_force_for_machine_torque,
 };
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 
 /// What happens when the drive demand asks for more torque than P1 allows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -166,8 +167,12 @@ pub struct BlendResult {
 
 /// Half-width of the first search for the optimal strategy's torque around P6, N·m.
 const LOCAL_BRACKET_NM: f64 = 2.0;
-/// Tolerance on the optimal strategy's torque, N·m.
-const OPTIMAL_TORQUE_TOL_NM: f64 = 1e-6;
+/// Tolerance on the optimal strategy's torque, N·m. The bus current is flat at its
+/// minimum (curvature ≈ 0.01 A/(N·m)², rounding ≈ 1e-13 A), so torques closer than
+/// √(1e-13/0.01) ≈ 3e-6 N·m are indistinguishable; a 1e-4 N·m miss costs ≈ 1e-10 A.
+const OPTIMAL_TORQUE_TOL_NM: f64 = 1e-4;
+/// Torque step that tests the slope of the bus current at the demand, N·m.
+const SLOPE_PROBE_NM: f64 = 1e-3;
 
 /// Why a blender cannot be built.
 pub type BlendError = LossMapError;
@@ -342,9 +347,21 @@ impl Blender {
         if t_lo >= 0.0 {
             return 0.0;
         }
-        let current = |t: f64| {
-            self.losses(t, speed)
-                .map_or(f64::INFINITY, |p| p.bus_current_a)
+        // Exact mode warm-starts each P7 solve from the previous one (the searches below
+        // move T in ever smaller steps); the table needs no help.
+        let last_i_dm = Cell::new(None::<f64>);
+        let current = |t: f64| match (&self.loss_map, last_i_dm.get()) {
+            (Some(map), _) => map
+                .lookup(t, speed)
+                .map_or(f64::INFINITY, |p| p.bus_current_a),
+            (None, guess) => {
+                let op = match guess {
+                    Some(x) => min_loss_near(&self.machine, t, speed, x),
+                    None => min_loss(&self.machine, t, speed),
+                };
+                last_i_dm.set(op.map(|op| op.i_dm));
+                op.map_or(f64::INFINITY, |op| op.bus_current_a)
+            }
         };
         let best_of = |(t, i): (f64, f64), ends: &[f64]| {
             ends.iter().fold((t, i), |(bt, bi), &e| {
@@ -360,6 +377,11 @@ impl Blender {
         // bracket around it first, and the whole interval only if the minimum sits on an
         // edge of that bracket that is not an end of [t_lo, 0].
         let g = p6_guess.clamp(t_lo, 0.0);
+        // Demand softer than P6: if the current rises from the demand towards zero torque,
+        // the demand itself is the minimiser (φ is unimodal with its minimum at P6).
+        if g == t_lo && current(t_lo + SLOPE_PROBE_NM) >= current(t_lo) {
+            return t_lo;
+        }
         let (a, b) = (
             (g - LOCAL_BRACKET_NM).max(t_lo),
             (g + LOCAL_BRACKET_NM).min(0.0),
