@@ -14,7 +14,7 @@
 //! No variable clamps: a clamped input would silently change the energy balance the FMU
 //! integrates. `tests/bad_values.rs` checks this for every variable of the table.
 
-use crate::fmi2::Status;
+use crate::fmi2::{fmi2Boolean, fmi2False, fmi2True, Status};
 use crate::model::FmuModel;
 use crate::state_machine::{Call, State};
 use model_description::{Causality, Type, Value, Variability, Variable};
@@ -116,11 +116,17 @@ pub struct Instance<M: FmuModel> {
     stop_time: Option<f64>,
     /// Fixed parameters changed since the model was last prepared.
     needs_prepare: bool,
-    /// Inputs or tunable parameters changed since the outputs were last evaluated.
+    /// Inputs or parameters changed since the outputs were last evaluated (a step keeps
+    /// them valid: see [`FmuModel`]).
     needs_evaluate: bool,
     sink: LogSink,
     /// Enabled flag per `M::log_categories()` entry.
     enabled: Vec<bool>,
+    /// Position of `logCalls` in `M::log_categories()`, looked up once: `enter` asks on
+    /// every call.
+    log_calls: Option<usize>,
+    /// (value reference, index into `M::variables()`), sorted by value reference.
+    by_vr: Vec<(u32, usize)>,
 }
 
 /// Test-only (cargo feature `panic-probe`, never in the shipped build): an instance whose
@@ -183,6 +189,12 @@ impl<M: FmuModel> Instance<M> {
             .iter()
             .map(|(c, _)| logging_on || c.starts_with("logStatus"))
             .collect();
+        let mut by_vr: Vec<(u32, usize)> = M::variables()
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.vr, i))
+            .collect();
+        by_vr.sort_unstable();
         Ok(Self {
             name: name.to_string(),
             state: State::Instantiated,
@@ -194,6 +206,10 @@ impl<M: FmuModel> Instance<M> {
             needs_evaluate: false,
             sink,
             enabled,
+            log_calls: M::log_categories()
+                .iter()
+                .position(|(c, _)| *c == "logCalls"),
+            by_vr,
         })
     }
 
@@ -249,7 +265,7 @@ impl<M: FmuModel> Instance<M> {
                 &format!("{} called in state {}", call.name(), self.state.name()),
             ));
         }
-        if self.enabled("logCalls") {
+        if self.log_calls.is_some_and(|i| self.enabled[i]) {
             (self.sink)(Status::OK, "logCalls", call.name());
         }
         Ok(())
@@ -382,10 +398,10 @@ impl<M: FmuModel> Instance<M> {
     }
 
     fn lookup(&self, call: Call, vr: u32) -> Result<&'static Variable<M>, Status> {
-        M::variables()
-            .iter()
-            .find(|v| v.vr == vr)
-            .ok_or_else(|| self.reject(call, &format!("unknown value reference {vr}")))
+        match self.by_vr.binary_search_by_key(&vr, |(r, _)| *r) {
+            Ok(k) => Ok(&M::variables()[self.by_vr[k].1]),
+            Err(_) => Err(self.reject(call, &format!("unknown value reference {vr}"))),
+        }
     }
 
     fn check_type(
@@ -458,10 +474,11 @@ impl<M: FmuModel> Instance<M> {
         })
     }
 
-    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
+    /// fmi2GetBoolean into C booleans (`fmi2True`/`fmi2False`).
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [fmi2Boolean]) -> Status {
         self.get(Call::GetBoolean, vrs, out, (false, false), |v| match v {
-            Value::Boolean(x) => x,
-            _ => false,
+            Value::Boolean(true) => fmi2True,
+            _ => fmi2False,
         })
     }
 
@@ -519,13 +536,20 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    /// fmi2SetReal/Integer/Boolean. All values are applied to a copy of the model, which
-    /// replaces the model only if every one was accepted.
-    fn set(&mut self, call: Call, vrs: &[u32], values: &[Value], kind: (bool, bool)) -> Status {
+    /// fmi2SetReal/Integer/Boolean (`value` converts each C value). All values are applied
+    /// to a copy of the model, which replaces the model only if every one was accepted.
+    fn set<T: Copy>(
+        &mut self,
+        call: Call,
+        vrs: &[u32],
+        values: &[T],
+        kind: (bool, bool),
+        value: impl Fn(T) -> Value,
+    ) -> Status {
         enter!(self, call);
         let mut trial = self.model.clone();
         let (mut fixed, mut any) = (false, false);
-        for (vr, value) in vrs.iter().zip(values) {
+        for (vr, value) in vrs.iter().zip(values.iter().map(|x| value(*x))) {
             let v = match self.lookup(call, *vr) {
                 Ok(v) => v,
                 Err(s) => return s,
@@ -536,7 +560,7 @@ impl<M: FmuModel> Instance<M> {
             if let Err(s) = self.check_settable(call, v) {
                 return s;
             }
-            if let Err(e) = v.set(&mut trial, *value) {
+            if let Err(e) = v.set(&mut trial, value) {
                 return self.reject(call, &e);
             }
             any = true;
@@ -556,18 +580,18 @@ impl<M: FmuModel> Instance<M> {
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        let values: Vec<Value> = values.iter().map(|x| Value::Real(*x)).collect();
-        self.set(Call::SetReal, vrs, &values, (true, false))
+        self.set(Call::SetReal, vrs, values, (true, false), Value::Real)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Status {
-        let values: Vec<Value> = values.iter().map(|x| Value::Integer(*x)).collect();
-        self.set(Call::SetInteger, vrs, &values, (false, true))
+        self.set(Call::SetInteger, vrs, values, (false, true), Value::Integer)
     }
 
-    pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Status {
-        let values: Vec<Value> = values.iter().map(|x| Value::Boolean(*x)).collect();
-        self.set(Call::SetBoolean, vrs, &values, (false, false))
+    /// fmi2SetBoolean from C booleans (any non-zero value is true).
+    pub fn set_boolean(&mut self, vrs: &[u32], values: &[fmi2Boolean]) -> Status {
+        self.set(Call::SetBoolean, vrs, values, (false, false), |b| {
+            Value::Boolean(b != fmi2False)
+        })
     }
 
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
@@ -602,11 +626,9 @@ impl<M: FmuModel> Instance<M> {
             self.state = State::Error;
             return self.reject(call, &e);
         }
+        // The outputs stay valid: they depend on the inputs and parameters only (FmuModel).
         match self.model.step(h) {
-            Ok(()) => {
-                self.needs_evaluate = true;
-                Status::OK
-            }
+            Ok(()) => Status::OK,
             Err(e) => {
                 self.state = State::StepFailed;
                 self.log(Status::Discard, &format!("{}: {e}", call.name()));
@@ -675,111 +697,5 @@ impl<M: FmuModel> Instance<M> {
     pub fn terminated_status(&self) -> Result<bool, Status> {
         self.enter(Call::GetBooleanStatus)?;
         Ok(false)
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use regenblend::cosim::CoSim;
-    use std::cell::RefCell;
-    use std::rc::Rc;
-
-    type Log = Rc<RefCell<Vec<(Status, String)>>>;
-
-    fn instance() -> (Instance<CoSim>, Log) {
-        // One directory per test thread: tests run in parallel.
-        let thread = format!("{:?}", std::thread::current().id());
-        let dir = std::env::temp_dir().join(format!(
-            "rb-inst-{}-{}",
-            std::process::id(),
-            thread.trim_start_matches("ThreadId(").trim_end_matches(')')
-        ));
-        std::fs::create_dir_all(&dir).unwrap();
-        std::fs::write(
-            dir.join("params.toml"),
-            model_description::default_params_toml(),
-        )
-        .unwrap();
-        let log: Log = Rc::default();
-        let sink_log = log.clone();
-        let sink: LogSink =
-            Box::new(move |s, _c, m| sink_log.borrow_mut().push((s, m.to_string())));
-        let i = Instance::new("t", &model_description::guid(), Some(&dir), false, sink).unwrap();
-        (i, log)
-    }
-
-    const SPEED: u32 = 1;
-    const DRIVE: u32 = 3;
-    const SOC: u32 = 150;
-
-    #[test]
-    fn states_follow_the_standard_sequence() {
-        let (mut i, log) = instance();
-        assert_eq!(i.do_step(0.0, 1.0), Status::Error);
-        assert!(log
-            .borrow()
-            .last()
-            .unwrap()
-            .1
-            .contains("fmi2DoStep called in state instantiated"));
-        assert_eq!(i.state(), State::Instantiated);
-        assert_eq!(i.setup_experiment(None, 0.0, None), Status::OK);
-        assert_eq!(i.enter_initialization_mode(), Status::OK);
-        assert_eq!(i.exit_initialization_mode(), Status::OK);
-        assert_eq!(i.state(), State::StepComplete);
-        assert_eq!(i.set_real(&[SPEED, DRIVE], &[10.0, 500.0]), Status::OK);
-        assert_eq!(i.do_step(0.0, 1.0), Status::OK);
-        assert_eq!(i.terminate(), Status::OK);
-        assert_eq!(i.do_step(1.0, 1.0), Status::Error);
-        assert_eq!(i.reset(), Status::OK);
-        assert_eq!(i.state(), State::Instantiated);
-    }
-
-    #[test]
-    fn a_rejected_set_changes_nothing() {
-        let (mut i, _log) = instance();
-        i.enter_initialization_mode();
-        i.exit_initialization_mode();
-        i.set_real(&[SPEED, DRIVE], &[10.0, 500.0]);
-        i.do_step(0.0, 1.0);
-        let before = i.model().save_state();
-        // The first value is fine, the second is not: neither is applied.
-        assert_eq!(
-            i.set_real(&[SPEED, DRIVE], &[20.0, f64::NAN]),
-            Status::Error
-        );
-        assert_eq!(i.model().save_state(), before);
-        let mut soc = [0.0];
-        assert_eq!(i.get_real(&[SOC], &mut soc), Status::OK);
-        assert!(soc[0] < 0.9, "driving discharged the battery: {}", soc[0]);
-    }
-
-    #[test]
-    fn fmu_state_bytes_round_trip() {
-        let (mut i, _log) = instance();
-        i.enter_initialization_mode();
-        i.exit_initialization_mode();
-        i.set_real(&[SPEED, DRIVE], &[10.0, 500.0]);
-        i.do_step(0.0, 1.0);
-        let s = i.get_fmu_state().unwrap();
-        let back = FmuState::from_bytes(&s.to_bytes()).unwrap();
-        assert_eq!(back, s);
-        let mut bytes = s.to_bytes();
-        bytes[4] = 7;
-        assert!(FmuState::from_bytes(&bytes)
-            .unwrap_err()
-            .contains("version 7"));
-        assert!(FmuState::from_bytes(b"RBFU").is_err());
-    }
-
-    #[test]
-    fn wrong_guid_is_refused_with_a_message() {
-        let log: Log = Rc::default();
-        let l = log.clone();
-        let sink: LogSink = Box::new(move |s, _c, m| l.borrow_mut().push((s, m.to_string())));
-        let r = Instance::<CoSim>::new("t", "{wrong}", None, false, sink);
-        assert!(r.is_err());
-        assert!(log.borrow()[0].1.contains("fmuGUID {wrong} does not match"));
     }
 }

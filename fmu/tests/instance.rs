@@ -1,0 +1,152 @@
+//! Rust tests of the generic instance ([`regenblend_fmu::instance::Instance`]) over the
+//! RegenBlend model, without the C boundary: state sequence, atomic rejected sets, FMU-state
+//! bytes, GUID refusal, outputs across steps.
+
+use regenblend::cosim::CoSim;
+use regenblend_fmu::fmi2::Status;
+use regenblend_fmu::instance::{FmuState, Instance, LogSink};
+use regenblend_fmu::state_machine::State;
+use std::cell::RefCell;
+use std::rc::Rc;
+
+type Log = Rc<RefCell<Vec<(Status, String)>>>;
+
+fn instance() -> (Instance<CoSim>, Log) {
+    // One directory per test thread: tests run in parallel.
+    let thread = format!("{:?}", std::thread::current().id());
+    let dir = std::env::temp_dir().join(format!(
+        "rb-inst-{}-{}",
+        std::process::id(),
+        thread.trim_start_matches("ThreadId(").trim_end_matches(')')
+    ));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(
+        dir.join("params.toml"),
+        model_description::default_params_toml(),
+    )
+    .unwrap();
+    let log: Log = Rc::default();
+    let sink_log = log.clone();
+    let sink: LogSink = Box::new(move |s, _c, m| sink_log.borrow_mut().push((s, m.to_string())));
+    let i = Instance::new("t", &model_description::guid(), Some(&dir), false, sink).unwrap();
+    (i, log)
+}
+
+const SPEED: u32 = 1;
+const DRIVE: u32 = 3;
+const SOC: u32 = 150;
+
+#[test]
+fn states_follow_the_standard_sequence() {
+    let (mut i, log) = instance();
+    assert_eq!(i.do_step(0.0, 1.0), Status::Error);
+    assert!(log
+        .borrow()
+        .last()
+        .unwrap()
+        .1
+        .contains("fmi2DoStep called in state instantiated"));
+    assert_eq!(i.state(), State::Instantiated);
+    assert_eq!(i.setup_experiment(None, 0.0, None), Status::OK);
+    assert_eq!(i.enter_initialization_mode(), Status::OK);
+    assert_eq!(i.exit_initialization_mode(), Status::OK);
+    assert_eq!(i.state(), State::StepComplete);
+    assert_eq!(i.set_real(&[SPEED, DRIVE], &[10.0, 500.0]), Status::OK);
+    assert_eq!(i.do_step(0.0, 1.0), Status::OK);
+    assert_eq!(i.terminate(), Status::OK);
+    assert_eq!(i.do_step(1.0, 1.0), Status::Error);
+    assert_eq!(i.reset(), Status::OK);
+    assert_eq!(i.state(), State::Instantiated);
+}
+
+#[test]
+fn a_rejected_set_changes_nothing() {
+    let (mut i, _log) = instance();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    i.set_real(&[SPEED, DRIVE], &[10.0, 500.0]);
+    i.do_step(0.0, 1.0);
+    let before = i.model().save_state();
+    // The first value is fine, the second is not: neither is applied.
+    assert_eq!(
+        i.set_real(&[SPEED, DRIVE], &[20.0, f64::NAN]),
+        Status::Error
+    );
+    assert_eq!(i.model().save_state(), before);
+    let mut soc = [0.0];
+    assert_eq!(i.get_real(&[SOC], &mut soc), Status::OK);
+    assert!(soc[0] < 0.9, "driving discharged the battery: {}", soc[0]);
+}
+
+#[test]
+fn fmu_state_bytes_round_trip() {
+    let (mut i, _log) = instance();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    i.set_real(&[SPEED, DRIVE], &[10.0, 500.0]);
+    i.do_step(0.0, 1.0);
+    let s = i.get_fmu_state().unwrap();
+    let back = FmuState::from_bytes(&s.to_bytes()).unwrap();
+    assert_eq!(back, s);
+    let mut bytes = s.to_bytes();
+    bytes[4] = 7;
+    assert!(FmuState::from_bytes(&bytes)
+        .unwrap_err()
+        .contains("version 7"));
+    assert!(FmuState::from_bytes(b"RBFU").is_err());
+}
+
+#[test]
+fn wrong_guid_is_refused_with_a_message() {
+    let log: Log = Rc::default();
+    let l = log.clone();
+    let sink: LogSink = Box::new(move |s, _c, m| l.borrow_mut().push((s, m.to_string())));
+    let r = Instance::<CoSim>::new("t", "{wrong}", None, false, sink);
+    assert!(r.is_err());
+    assert!(log.borrow()[0].1.contains("fmuGUID {wrong} does not match"));
+}
+
+/// Outputs are algebraic in the inputs: after a step they are still the outputs of the
+/// current inputs (the layer does not evaluate again), bit for bit, while SOC moves.
+#[test]
+fn outputs_stay_valid_across_a_step() {
+    use model_description::{Causality, Type, VARIABLES};
+    let (mut i, _log) = instance();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    const BRAKE: u32 = 2;
+    assert_eq!(
+        i.set_real(&[SPEED, BRAKE, DRIVE], &[12.0, 900.0, 0.0]),
+        Status::OK
+    );
+    let outputs: Vec<&_> = VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output && matches!(v.ty, Type::Real { .. }))
+        .collect();
+    let vrs: Vec<u32> = outputs.iter().map(|v| v.vr).collect();
+    let mut before = vec![0.0; vrs.len()];
+    assert_eq!(i.get_real(&vrs, &mut before), Status::OK);
+    for k in 0..3 {
+        assert_eq!(i.do_step(f64::from(k) * 0.1, 0.1), Status::OK);
+        let mut after = vec![0.0; vrs.len()];
+        assert_eq!(i.get_real(&vrs, &mut after), Status::OK);
+        let mut reference = i.model().clone();
+        reference.evaluate();
+        for ((v, a), b) in outputs.iter().zip(&after).zip(&before) {
+            let fresh = (v.get)(&reference).as_real().unwrap();
+            assert_eq!(a.to_bits(), fresh.to_bits(), "{} after step {k}", v.name);
+            if v.initial_depends_on.is_none() {
+                assert_eq!(a.to_bits(), b.to_bits(), "{} changed over a step", v.name);
+            }
+        }
+    }
+    // Regenerative braking for 0.3 s charged the battery.
+    let mut soc = [0.0];
+    assert_eq!(i.get_real(&[SOC], &mut soc), Status::OK);
+    let initial = i.model().params.ev.battery.initial_soc;
+    assert!(
+        soc[0] > initial,
+        "SOC {} after braking, {initial} before",
+        soc[0]
+    );
+}
