@@ -50,7 +50,7 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
 /// The instance behind `c`, if it is one of ours.
 ///
 /// # Safety
-/// `c` is NULL or a pointer returned by [`fmi2Instantiate`] and not yet freed.
+/// `c` is NULL or a pointer returned by [`instantiate`] (fmi2Instantiate) and not yet freed.
 unsafe fn handle<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Handle<M>> {
     if c.is_null() {
         return None;

@@ -1,5 +1,5 @@
 //! What the generic FMI layer ([`crate::instance::Instance`]) needs from a model. The
-//! RegenBlend model implements it in [`crate::cosim_model`]; the benchmark's floor FMU
+//! RegenBlend model implements it in `cosim_model.rs`; the benchmark's floor FMU
 //! (`fmu/floor`) implements it for a model whose outputs are its inputs.
 
 use model_description::Variable;
