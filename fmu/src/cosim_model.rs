@@ -2,7 +2,7 @@
 //! `model_description`, with the parameters read from `resources/params.toml`.
 
 use crate::model::FmuModel;
-use model_description::{Causality, Type, Value, Variable};
+use model_description::Variable;
 use regenblend::cosim::{CoSim, CoSimParams};
 use regenblend::params::Validate;
 use std::path::Path;
@@ -110,24 +110,8 @@ impl FmuModel for CoSim {
         CoSim::evaluate(self);
     }
 
+    /// The layer has checked that every Real output is finite (the increments are).
     fn step(&mut self, h: f64) -> Result<(), String> {
-        for v in Self::variables() {
-            if v.causality != Causality::Output || !matches!(v.ty, Type::Real { .. }) {
-                continue;
-            }
-            if let Value::Real(x) = (v.get)(self) {
-                if !x.is_finite() {
-                    return Err(format!(
-                        "{} = {x} at speed = {} m/s, brake_demand = {} N, drive_demand = {} N: \
-                         the step cannot be integrated",
-                        v.name,
-                        self.inputs.speed_m_s,
-                        self.inputs.brake_demand_n,
-                        self.inputs.drive_demand_n
-                    ));
-                }
-            }
-        }
         let before = self.clone();
         CoSim::step(self, h);
         let t = self.totals();
@@ -139,6 +123,7 @@ impl FmuModel for CoSim {
             t.friction_energy_j,
             t.unmet_drive_energy_j,
             t.distance_m,
+            t.axle_regen_energy_j,
         ];
         if all.iter().all(|x| x.is_finite()) {
             Ok(())

@@ -105,6 +105,9 @@ impl FmuState {
     }
 }
 
+/// The most values an in-place fmi2Set of inputs writes back when one is rejected.
+pub const IN_PLACE_SET: usize = 8;
+
 /// One FMU instance.
 pub struct Instance<M: FmuModel> {
     name: String,
@@ -125,8 +128,54 @@ pub struct Instance<M: FmuModel> {
     /// Position of `logCalls` in `M::log_categories()`, looked up once: `enter` asks on
     /// every call.
     log_calls: Option<usize>,
-    /// (value reference, index into `M::variables()`), sorted by value reference.
-    by_vr: Vec<(u32, usize)>,
+    /// Value reference -> position in `M::variables()`.
+    by_vr: VrIndex,
+    /// Positions of the Real outputs in `M::variables()` (checked finite before a step).
+    real_outputs: Vec<u32>,
+}
+
+/// Finds a variable by value reference: a direct table when the references are dense
+/// enough (both models here), otherwise a binary search. Built once per instance; every
+/// fmi2Get/Set looks up each of its value references.
+enum VrIndex {
+    /// `table[vr]` is the position, or `u32::MAX` for no variable.
+    Dense(Vec<u32>),
+    /// (value reference, position), sorted.
+    Sorted(Vec<(u32, u32)>),
+}
+
+impl VrIndex {
+    /// The largest dense table, in entries per variable (plus a fixed allowance).
+    const DENSE_SLACK: usize = 16;
+
+    fn new(vrs: impl Iterator<Item = u32>) -> Self {
+        let mut sorted: Vec<(u32, u32)> = vrs.zip(0..).collect();
+        sorted.sort_unstable();
+        let max = sorted.last().map_or(0, |(vr, _)| *vr as usize);
+        if max < Self::DENSE_SLACK * sorted.len() + 1024 {
+            let mut table = vec![u32::MAX; max + 1];
+            for (vr, i) in &sorted {
+                table[*vr as usize] = *i;
+            }
+            VrIndex::Dense(table)
+        } else {
+            VrIndex::Sorted(sorted)
+        }
+    }
+
+    #[inline]
+    fn position(&self, vr: u32) -> Option<usize> {
+        match self {
+            VrIndex::Dense(table) => table
+                .get(vr as usize)
+                .filter(|i| **i != u32::MAX)
+                .map(|i| *i as usize),
+            VrIndex::Sorted(sorted) => sorted
+                .binary_search_by_key(&vr, |(r, _)| *r)
+                .ok()
+                .map(|k| sorted[k].1 as usize),
+        }
+    }
 }
 
 /// Test-only (cargo feature `panic-probe`, never in the shipped build): an instance whose
@@ -189,12 +238,12 @@ impl<M: FmuModel> Instance<M> {
             .iter()
             .map(|(c, _)| logging_on || c.starts_with("logStatus"))
             .collect();
-        let mut by_vr: Vec<(u32, usize)> = M::variables()
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v.vr, i))
+        let by_vr = VrIndex::new(M::variables().iter().map(|v| v.vr));
+        let real_outputs = (0..)
+            .zip(M::variables())
+            .filter(|(_, v)| v.causality == Causality::Output && matches!(v.ty, Type::Real { .. }))
+            .map(|(i, _)| i)
             .collect();
-        by_vr.sort_unstable();
         Ok(Self {
             name: name.to_string(),
             state: State::Instantiated,
@@ -210,6 +259,7 @@ impl<M: FmuModel> Instance<M> {
                 .iter()
                 .position(|(c, _)| *c == "logCalls"),
             by_vr,
+            real_outputs,
         })
     }
 
@@ -397,13 +447,21 @@ impl<M: FmuModel> Instance<M> {
         Status::OK
     }
 
+    #[inline]
     fn lookup(&self, call: Call, vr: u32) -> Result<&'static Variable<M>, Status> {
-        match self.by_vr.binary_search_by_key(&vr, |(r, _)| *r) {
-            Ok(k) => Ok(&M::variables()[self.by_vr[k].1]),
-            Err(_) => Err(self.reject(call, &format!("unknown value reference {vr}"))),
+        match self.by_vr.position(vr).and_then(|i| M::variables().get(i)) {
+            Some(v) => Ok(v),
+            None => Err(self.unknown_vr(call, vr)),
         }
     }
 
+    #[cold]
+    #[inline(never)]
+    fn unknown_vr(&self, call: Call, vr: u32) -> Status {
+        self.reject(call, &format!("unknown value reference {vr}"))
+    }
+
+    #[inline]
     fn check_type(
         &self,
         call: Call,
@@ -419,16 +477,22 @@ impl<M: FmuModel> Instance<M> {
         if ok {
             Ok(())
         } else {
-            Err(self.reject(
-                call,
-                &format!(
-                    "{} (value reference {}) is of type {}",
-                    v.name,
-                    v.vr,
-                    v.ty.element()
-                ),
-            ))
+            Err(self.wrong_type(call, v))
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn wrong_type(&self, call: Call, v: &Variable<M>) -> Status {
+        self.reject(
+            call,
+            &format!(
+                "{} (value reference {}) is of type {}",
+                v.name,
+                v.vr,
+                v.ty.element()
+            ),
+        )
     }
 
     /// fmi2GetReal/Integer/Boolean: `read` converts each value to the C type.
@@ -547,6 +611,9 @@ impl<M: FmuModel> Instance<M> {
         value: impl Fn(T) -> Value,
     ) -> Status {
         enter!(self, call);
+        if let Some(status) = self.set_inputs_in_place(call, vrs, values, kind, &value) {
+            return status;
+        }
         let mut trial = self.model.clone();
         let (mut fixed, mut any) = (false, false);
         for (vr, value) in vrs.iter().zip(values.iter().map(|x| value(*x))) {
@@ -577,6 +644,52 @@ impl<M: FmuModel> Instance<M> {
             self.needs_evaluate = true;
         }
         Status::OK
+    }
+
+    /// [`Instance::set`] without the copy of the model when every value reference is an
+    /// input and there are at most [`IN_PLACE_SET`] of them (a host loop's fmi2SetReal):
+    /// values are written in place and the earlier ones written back if one is rejected,
+    /// so the outcome and the messages are those of the copy. `None`: not applicable.
+    fn set_inputs_in_place<T: Copy>(
+        &mut self,
+        call: Call,
+        vrs: &[u32],
+        values: &[T],
+        kind: (bool, bool),
+        value: &impl Fn(T) -> Value,
+    ) -> Option<Status> {
+        let inputs_only = vrs.len() <= IN_PLACE_SET
+            && vrs.iter().all(|vr| {
+                self.by_vr
+                    .position(*vr)
+                    .and_then(|i| M::variables().get(i))
+                    .is_some_and(|v| v.causality == Causality::Input)
+            });
+        if !inputs_only {
+            return None;
+        }
+        let mut undo = [(0_usize, Value::Real(0.0)); IN_PLACE_SET];
+        for (k, (vr, x)) in vrs.iter().zip(values).enumerate() {
+            let result = self.lookup(call, *vr).and_then(|v| {
+                self.check_type(call, v, kind.0, kind.1)?;
+                self.check_settable(call, v)?;
+                undo[k] = (self.by_vr.position(*vr).unwrap_or(0), (v.get)(&self.model));
+                v.set(&mut self.model, value(*x))
+                    .map_err(|e| self.reject(call, &e))
+            });
+            if let Err(status) = result {
+                for (i, old) in undo[..k].iter().rev() {
+                    let v = &M::variables()[*i];
+                    let restored = v.set.map(|write| write(&mut self.model, *old));
+                    debug_assert!(matches!(restored, Some(Ok(()))), "{} restored", v.name);
+                }
+                return Some(status);
+            }
+        }
+        if !vrs.is_empty() {
+            self.needs_evaluate = true;
+        }
+        Some(Status::OK)
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
@@ -627,7 +740,11 @@ impl<M: FmuModel> Instance<M> {
             return self.reject(call, &e);
         }
         // The outputs stay valid: they depend on the inputs and parameters only (FmuModel).
-        match self.model.step(h) {
+        let checked = match self.non_finite_output() {
+            Some(e) => Err(e),
+            None => self.model.step(h),
+        };
+        match checked {
             Ok(()) => Status::OK,
             Err(e) => {
                 self.state = State::StepFailed;
@@ -635,6 +752,32 @@ impl<M: FmuModel> Instance<M> {
                 Status::Discard
             }
         }
+    }
+
+    /// Why the step cannot be integrated, if a Real output is not finite (NaN or infinite).
+    fn non_finite_output(&self) -> Option<String> {
+        let variables = M::variables();
+        let bad = self.real_outputs.iter().find_map(|i| {
+            let v = &variables[*i as usize];
+            match (v.get)(&self.model) {
+                Value::Real(x) if !x.is_finite() => Some((v, x)),
+                _ => None,
+            }
+        })?;
+        let inputs: Vec<String> = variables
+            .iter()
+            .filter(|v| v.causality == Causality::Input)
+            .map(|v| match (v.ty, (v.get)(&self.model)) {
+                (Type::Real { unit, .. }, x) => format!("{} = {x} {unit}", v.name),
+                (_, x) => format!("{} = {x}", v.name),
+            })
+            .collect();
+        Some(format!(
+            "{} = {} at {}: the step cannot be integrated",
+            bad.0.name,
+            bad.1,
+            inputs.join(", ")
+        ))
     }
 
     pub fn get_fmu_state(&mut self) -> Result<FmuState, Status> {

@@ -36,8 +36,9 @@ pub trait FmuModel: Clone + 'static {
     /// Recomputes the outputs from the inputs and parameters.
     fn evaluate(&mut self);
     /// Advances `h` seconds with the inputs held; the outputs stay valid (see the trait
-    /// documentation). On error nothing has changed. Called once per fmi2DoStep: must not
-    /// allocate, log or do file I/O on success.
+    /// documentation). The layer calls it only when every Real output is finite. On error
+    /// nothing has changed. Called once per fmi2DoStep: must not allocate, log or do file
+    /// I/O on success.
     fn step(&mut self, h: f64) -> Result<(), String>;
     /// The model time.
     fn time(&self) -> f64;

@@ -150,3 +150,31 @@ fn outputs_stay_valid_across_a_step() {
         soc[0]
     );
 }
+
+/// A rejected set written in place (inputs only) is undone in reverse order, also when a
+/// value reference repeats; a set with a parameter goes through a copy and is as atomic.
+#[test]
+fn rejected_sets_are_undone_with_repeated_references_and_parameters() {
+    let (mut i, log) = instance();
+    i.enter_initialization_mode();
+    i.exit_initialization_mode();
+    assert_eq!(i.set_real(&[SPEED], &[7.0]), Status::OK);
+    let before = i.model().save_state();
+    assert_eq!(
+        i.set_real(&[SPEED, DRIVE, SPEED, DRIVE], &[20.0, 300.0, 30.0, -1.0]),
+        Status::Error
+    );
+    assert!(log.borrow().last().unwrap().1.contains("drive_demand = -1"));
+    assert_eq!(i.model().save_state(), before);
+    assert_eq!(i.model().inputs.speed_m_s, 7.0);
+    // strategy_iv_reading is tunable: settable after initialization, checked on a copy.
+    let tunable = model_description::VARIABLES
+        .iter()
+        .find(|v| {
+            v.causality == model_description::Causality::Parameter
+                && v.variability == model_description::Variability::Tunable
+        })
+        .unwrap();
+    assert_eq!(i.set_integer(&[tunable.vr, SPEED], &[1, 5]), Status::Error);
+    assert_eq!(i.model().save_state(), before);
+}

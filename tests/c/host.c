@@ -1,17 +1,28 @@
-/* A plain C host for the RegenBlend FMU: dlopens binaries/linux64/RegenBlend.so from an
- * unzipped FMU and drives it the way a simulation tool does. Run under valgrind memcheck by
- * tests/python/test_c_host.py; also the per-step benchmark (--bench) of issue 7.
+/* A plain C host for FMI 2.0 Co-Simulation FMUs: dlopens binaries/linux64/<modelIdentifier>.so
+ * from an unzipped FMU and drives it the way a simulation tool does. Run under valgrind
+ * memcheck by tests/python/test_c_host.py; also the per-step benchmark of issue 7
+ * (`bash tests/c/run.sh --bench`).
  *
- *   host FMU_DIR DEMAND_CSV [--cycles N]           check run (schedule, FMU states, cycles)
- *   host FMU_DIR DEMAND_CSV --bench [--hz H] [--reps R] [--loss-model exact|table|both]
+ *   host FMU_DIR DEMAND_CSV [--cycles N]             check run (schedule, FMU states, cycles)
+ *   host FMU_DIR DEMAND_CSV --bench [--floor FLOOR_DIR] [--hz H] [--reps R]
+ *        [--loss-model exact|table|both|none]        per-step cost and initialization time
+ *   host FMU_DIR DEMAND_CSV --count-allocations [--steps N] [--floor FLOOR_DIR]
+ *                                                    heap calls on the per-step path (must be 0)
  *
  * DEMAND_CSV is `regenblend demand --schedule NAME --csv FILE` output
  * (time_s,speed_m_s,drive_force_n,brake_force_n). The check run exits non-zero on any
- * unexpected status; the benchmark prints the median cost of one step (fmi2SetReal of the
- * 3 inputs + fmi2DoStep + fmi2GetReal of every Real output) in ns.
+ * unexpected status. One step is fmi2SetReal of the 3 inputs + fmi2DoStep + fmi2GetReal of
+ * every Real output. FLOOR_DIR is the floor FMU (fmu/floor: the same FMI layer over a model
+ * whose outputs are its inputs), measured in the same run as the floor of the call overhead.
+ *
+ * Built with -DCOUNT_ALLOCATIONS -rdynamic, the host defines malloc, calloc, realloc, free
+ * and the aligned allocators itself (forwarding to glibc's __libc_* entry points); symbols
+ * of the executable interpose for the dlopen'ed library, so every heap call the FMU makes
+ * inside fmi2SetReal/fmi2DoStep/fmi2GetReal is counted. The valgrind run uses the plain
+ * build (memcheck must see glibc's own allocator).
  *
  * The FMI 2.0 types are declared here (the standard's headers are not vendored). */
-#define _POSIX_C_SOURCE 200809L
+#define _GNU_SOURCE
 #include <dlfcn.h>
 #include <math.h>
 #include <stdarg.h>
@@ -47,9 +58,10 @@ typedef struct {
     fmi2ComponentEnvironment componentEnvironment;
 } fmi2CallbackFunctions;
 
+
 /* ------------------------------------------------------------------ the 34 functions */
 
-static struct {
+typedef struct {
     const char *(*GetTypesPlatform)(void);
     const char *(*GetVersion)(void);
     fmi2Status (*SetDebugLogging)(fmi2Component, fmi2Boolean, size_t, const fmi2String[]);
@@ -93,9 +105,93 @@ static struct {
     fmi2Status (*GetIntegerStatus)(fmi2Component, fmi2StatusKind, fmi2Integer *);
     fmi2Status (*GetBooleanStatus)(fmi2Component, fmi2StatusKind, fmi2Boolean *);
     fmi2Status (*GetStringStatus)(fmi2Component, fmi2StatusKind, fmi2String *);
-} fmi;
+} Fmi;
 
-static void *library;
+/* ------------------------------------------------------------------ heap call counting */
+
+typedef struct {
+    long malloc, calloc, realloc, free, aligned;
+} HeapCalls;
+
+static long heap_total(const HeapCalls *h) {
+    return h->malloc + h->calloc + h->realloc + h->free + h->aligned;
+}
+
+#ifdef COUNT_ALLOCATIONS
+#define COUNTING_BUILD 1
+/* Counted only while `counting` is set (around the FMI calls of a step). Single-threaded. */
+static int counting;
+static HeapCalls heap_calls;
+
+extern void *__libc_malloc(size_t);
+extern void *__libc_calloc(size_t, size_t);
+extern void *__libc_realloc(void *, size_t);
+extern void __libc_free(void *);
+extern void *__libc_memalign(size_t, size_t);
+
+void *malloc(size_t n) {
+    if (counting) heap_calls.malloc++;
+    return __libc_malloc(n);
+}
+void *calloc(size_t n, size_t size) {
+    if (counting) heap_calls.calloc++;
+    return __libc_calloc(n, size);
+}
+void *realloc(void *p, size_t n) {
+    if (counting) heap_calls.realloc++;
+    return __libc_realloc(p, n);
+}
+void free(void *p) {
+    if (counting) heap_calls.free++;
+    __libc_free(p);
+}
+void *memalign(size_t align, size_t n) {
+    if (counting) heap_calls.aligned++;
+    return __libc_memalign(align, n);
+}
+void *aligned_alloc(size_t align, size_t n) {
+    if (counting) heap_calls.aligned++;
+    return __libc_memalign(align, n);
+}
+int posix_memalign(void **out, size_t align, size_t n) {
+    if (counting) heap_calls.aligned++;
+    if (align < sizeof(void *) || (align & (align - 1))) return 22; /* EINVAL */
+    void *p = __libc_memalign(align, n);
+    if (!p && n) return 12; /* ENOMEM */
+    *out = p;
+    return 0;
+}
+static void count_heap(int on) { counting = on; }
+static HeapCalls heap_snapshot(void) { return heap_calls; }
+#else
+#define COUNTING_BUILD 0
+static void count_heap(int on) { (void)on; }
+static HeapCalls heap_snapshot(void) { HeapCalls h = {0, 0, 0, 0, 0}; return h; }
+#endif
+
+static HeapCalls heap_since(HeapCalls before) {
+    HeapCalls now = heap_snapshot();
+    HeapCalls d = {now.malloc - before.malloc, now.calloc - before.calloc,
+                   now.realloc - before.realloc, now.free - before.free,
+                   now.aligned - before.aligned};
+    return d;
+}
+
+/* ------------------------------------------------------------------ one FMU */
+
+/* An unzipped FMU: its library, functions and the variables the host uses. */
+#define NO_VR 0xffffffffu
+
+typedef struct {
+    const char *dir;
+    void *library;
+    Fmi api;
+    char identifier[128], guid[128], resource_uri[4200];
+    /* NO_VR when the FMU lacks the variable (the floor FMU has inputs and outputs only). */
+    fmi2ValueReference vr_speed, vr_drive, vr_brake, vr_soc, vr_battery_energy, vr_loss_model;
+    fmi2ValueReference outputs[64];
+    size_t n_outputs;
+} Fmu;
 
 static void die(const char *fmt, ...) {
     va_list ap;
@@ -107,15 +203,85 @@ static void die(const char *fmt, ...) {
     exit(2);
 }
 
-static void load(const char *fmu_dir) {
+static char *read_file(const char *path) {
+    FILE *f = fopen(path, "rb");
+    if (!f) die("cannot open %s", path);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *text = malloc((size_t)n + 1);
+    if (!text || fread(text, 1, (size_t)n, f) != (size_t)n) die("cannot read %s", path);
+    text[n] = 0;
+    fclose(f);
+    return text;
+}
+
+/* The value of attribute `name` inside the element starting at `element`. */
+static int attribute(const char *element, const char *name, char *out, size_t size) {
+    const char *end = strchr(element, '>');
+    char key[64];
+    snprintf(key, sizeof key, " %s=\"", name);
+    const char *p = strstr(element, key);
+    if (!p || (end && p > end)) return 0;
+    p += strlen(key);
+    const char *q = strchr(p, '"');
+    size_t n = (size_t)(q - p) < size - 1 ? (size_t)(q - p) : size - 1;
+    memcpy(out, p, n);
+    out[n] = 0;
+    return 1;
+}
+
+static void read_model_description(Fmu *f) {
     char path[4096];
-    snprintf(path, sizeof path, "%s/binaries/linux64/RegenBlend.so", fmu_dir);
-    library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
-    if (!library) die("dlopen %s: %s", path, dlerror());
+    snprintf(path, sizeof path, "%s/modelDescription.xml", f->dir);
+    char *xml = read_file(path);
+    const char *root = strstr(xml, "<fmiModelDescription");
+    if (!root || !attribute(root, "guid", f->guid, sizeof f->guid)) die("no guid in %s", path);
+    const char *cs = strstr(xml, "<CoSimulation");
+    if (!cs || !attribute(cs, "modelIdentifier", f->identifier, sizeof f->identifier))
+        die("no CoSimulation modelIdentifier in %s", path);
+    f->vr_speed = f->vr_drive = f->vr_brake = f->vr_soc = f->vr_battery_energy =
+        f->vr_loss_model = NO_VR;
+    for (const char *p = strstr(xml, "<ScalarVariable"); p; p = strstr(p + 1, "<ScalarVariable")) {
+        char name[128], vr[32], causality[32] = "local";
+        if (!attribute(p, "name", name, sizeof name) || !attribute(p, "valueReference", vr, sizeof vr))
+            continue;
+        attribute(p, "causality", causality, sizeof causality);
+        fmi2ValueReference v = (fmi2ValueReference)strtoul(vr, NULL, 10);
+        const char *child = strchr(p, '>') + 1;
+        while (*child == ' ' || *child == '\n' || *child == '\r') child++;
+        int is_real = strncmp(child, "<Real", 5) == 0;
+        if (!strcmp(name, "speed")) f->vr_speed = v;
+        if (!strcmp(name, "drive_demand")) f->vr_drive = v;
+        if (!strcmp(name, "brake_demand")) f->vr_brake = v;
+        if (!strcmp(name, "battery.soc")) f->vr_soc = v;
+        if (!strcmp(name, "energy.battery")) f->vr_battery_energy = v;
+        if (!strcmp(name, "loss_model")) f->vr_loss_model = v;
+        if (!strcmp(causality, "output") && is_real) {
+            if (f->n_outputs == sizeof f->outputs / sizeof f->outputs[0]) die("too many outputs");
+            f->outputs[f->n_outputs++] = v;
+        }
+    }
+    free(xml);
+    if (f->vr_speed == NO_VR || f->vr_drive == NO_VR || f->vr_brake == NO_VR || f->n_outputs == 0)
+        die("%s lacks speed, drive_demand, brake_demand or Real outputs", path);
+}
+
+/* Reads FMU_DIR/modelDescription.xml and dlopens its library. */
+static void load(Fmu *f, const char *dir) {
+    memset(f, 0, sizeof *f);
+    if (dir[0] != '/') die("%s: the FMU directory must be an absolute path", dir);
+    f->dir = dir;
+    read_model_description(f);
+    snprintf(f->resource_uri, sizeof f->resource_uri, "file://%s/resources", dir);
+    char path[4096];
+    snprintf(path, sizeof path, "%s/binaries/linux64/%s.so", dir, f->identifier);
+    f->library = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!f->library) die("dlopen %s: %s", path, dlerror());
 #define BIND(name)                                                                  \
     do {                                                                            \
-        *(void **)(&fmi.name) = dlsym(library, "fmi2" #name);                       \
-        if (!fmi.name) die("the FMU does not export fmi2" #name);                   \
+        *(void **)(&f->api.name) = dlsym(f->library, "fmi2" #name);                 \
+        if (!f->api.name) die("%s does not export fmi2" #name, path);               \
     } while (0)
     BIND(GetTypesPlatform); BIND(GetVersion); BIND(SetDebugLogging); BIND(Instantiate);
     BIND(FreeInstance); BIND(SetupExperiment); BIND(EnterInitializationMode);
@@ -149,74 +315,6 @@ static void logger(fmi2ComponentEnvironment env, fmi2String instance, fmi2Status
 }
 
 static const fmi2CallbackFunctions callbacks = {logger, calloc, free, NULL, NULL};
-
-/* ------------------------------------------------------------------ modelDescription */
-
-static char *read_file(const char *path) {
-    FILE *f = fopen(path, "rb");
-    if (!f) die("cannot open %s", path);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *text = malloc((size_t)n + 1);
-    if (!text || fread(text, 1, (size_t)n, f) != (size_t)n) die("cannot read %s", path);
-    text[n] = 0;
-    fclose(f);
-    return text;
-}
-
-/* The value of attribute `name` inside the element starting at `element`. */
-static int attribute(const char *element, const char *name, char *out, size_t size) {
-    const char *end = strchr(element, '>');
-    char key[64];
-    snprintf(key, sizeof key, " %s=\"", name);
-    const char *p = strstr(element, key);
-    if (!p || (end && p > end)) return 0;
-    p += strlen(key);
-    const char *q = strchr(p, '"');
-    size_t n = (size_t)(q - p) < size - 1 ? (size_t)(q - p) : size - 1;
-    memcpy(out, p, n);
-    out[n] = 0;
-    return 1;
-}
-
-static char guid[128];
-static fmi2ValueReference vr_speed, vr_drive, vr_brake, vr_soc, vr_battery_energy,
-    vr_loss_model, vr_time;
-static fmi2ValueReference outputs[64];
-static size_t n_outputs;
-
-static void read_model_description(const char *fmu_dir) {
-    char path[4096];
-    snprintf(path, sizeof path, "%s/modelDescription.xml", fmu_dir);
-    char *xml = read_file(path);
-    const char *root = strstr(xml, "<fmiModelDescription");
-    if (!root || !attribute(root, "guid", guid, sizeof guid)) die("no guid in %s", path);
-    int found = 0;
-    for (const char *p = strstr(xml, "<ScalarVariable"); p; p = strstr(p + 1, "<ScalarVariable")) {
-        char name[128], vr[32], causality[32] = "local";
-        if (!attribute(p, "name", name, sizeof name) || !attribute(p, "valueReference", vr, sizeof vr))
-            continue;
-        attribute(p, "causality", causality, sizeof causality);
-        fmi2ValueReference v = (fmi2ValueReference)strtoul(vr, NULL, 10);
-        const char *child = strchr(p, '>') + 1;
-        while (*child == ' ' || *child == '\n' || *child == '\r') child++;
-        int is_real = strncmp(child, "<Real", 5) == 0;
-        if (!strcmp(name, "speed")) vr_speed = v, found++;
-        if (!strcmp(name, "drive_demand")) vr_drive = v, found++;
-        if (!strcmp(name, "brake_demand")) vr_brake = v, found++;
-        if (!strcmp(name, "battery.soc")) vr_soc = v, found++;
-        if (!strcmp(name, "energy.battery")) vr_battery_energy = v, found++;
-        if (!strcmp(name, "loss_model")) vr_loss_model = v, found++;
-        if (!strcmp(name, "time")) vr_time = v, found++;
-        if (!strcmp(causality, "output") && is_real) {
-            if (n_outputs == sizeof outputs / sizeof outputs[0]) die("too many outputs");
-            outputs[n_outputs++] = v;
-        }
-    }
-    free(xml);
-    if (found != 7 || n_outputs == 0) die("modelDescription lacks the expected variables");
-}
 
 /* ------------------------------------------------------------------ the schedule */
 
@@ -255,6 +353,283 @@ static void free_demand(Demand *d) {
     free(d->t), free(d->speed), free(d->drive), free(d->brake);
 }
 
+/* ------------------------------------------------------------------ stepping */
+
+#define CHECK(call, expected)                                                          \
+    do {                                                                               \
+        fmi2Status s_ = (call);                                                        \
+        if (s_ != (expected)) die("%s:%d: %s returned %d, expected %d", __FILE__,      \
+                                  __LINE__, #call, (int)s_, (int)(expected));          \
+    } while (0)
+
+static fmi2Component instantiate(const Fmu *f, const char *name) {
+    fmi2Component c = f->api.Instantiate(name, fmi2CoSimulation, f->guid, f->resource_uri,
+                                         &callbacks, fmi2False, fmi2False);
+    if (!c) die("fmi2Instantiate(%s) of %s failed", name, f->identifier);
+    return c;
+}
+
+static void initialize(const Fmu *f, fmi2Component c, double start) {
+    CHECK(f->api.SetupExperiment(c, fmi2False, 0.0, start, fmi2False, 0.0), fmi2OK);
+    CHECK(f->api.EnterInitializationMode(c), fmi2OK);
+    CHECK(f->api.ExitInitializationMode(c), fmi2OK);
+}
+
+/* One step: the 3 inputs, fmi2DoStep, every Real output. */
+static fmi2Status step(const Fmu *f, fmi2Component c, const Demand *d, size_t k, double h,
+                       double *out) {
+    const fmi2ValueReference in_vr[3] = {f->vr_speed, f->vr_drive, f->vr_brake};
+    const double in[3] = {d->speed[k], d->drive[k], d->brake[k]};
+    fmi2Status s = f->api.SetReal(c, in_vr, 3, in);
+    if (s != fmi2OK) return s;
+    s = f->api.DoStep(c, d->t[k], h, fmi2True);
+    if (s != fmi2OK) return s;
+    return f->api.GetReal(c, f->outputs, f->n_outputs, out);
+}
+
+/* Steps `from` to `to`; the outputs of each step go to `trace` (rows of n_outputs) when it
+ * is not NULL, which must then hold to - from rows. */
+static void run_steps(const Fmu *f, fmi2Component c, const Demand *d, size_t from, size_t to,
+                      double *trace) {
+    double out[64];
+    for (size_t k = from; k < to; k++) {
+        double *row = trace ? trace + (k - from) * f->n_outputs : out;
+        CHECK(step(f, c, d, k, d->t[k + 1] - d->t[k], row), fmi2OK);
+    }
+}
+
+/* The whole schedule, FMU states (get/set/serialize/deserialize, across instances) and
+ * instantiate/free cycles. */
+static int check_run(const Fmu *f, const Demand *d, int cycles) {
+    double out[64];
+    size_t last = d->n - 1, mid = last / 2, len = last - mid < 100 ? last - mid : 100;
+    double *a = malloc(len * f->n_outputs * sizeof(double));
+    double *b = malloc(len * f->n_outputs * sizeof(double));
+    if (!a || !b) die("out of memory");
+
+    if (strcmp(f->api.GetVersion(), "2.0") || strcmp(f->api.GetTypesPlatform(), "default"))
+        die("wrong version or types platform");
+    fmi2Component c = instantiate(f, "host-schedule");
+    initialize(f, c, d->t[0]);
+    run_steps(f, c, d, 0, mid, NULL);
+
+    /* Save, serialize, deserialize. */
+    fmi2FMUstate saved = NULL, copy = NULL;
+    size_t size = 0;
+    CHECK(f->api.GetFMUstate(c, &saved), fmi2OK);
+    CHECK(f->api.GetFMUstate(c, &saved), fmi2OK); /* overwrite in place */
+    CHECK(f->api.SerializedFMUstateSize(c, saved, &size), fmi2OK);
+    fmi2Byte *bytes = malloc(size);
+    if (!bytes) die("out of memory");
+    CHECK(f->api.SerializeFMUstate(c, saved, bytes, size), fmi2OK);
+    CHECK(f->api.DeSerializeFMUstate(c, bytes, size, &copy), fmi2OK);
+    CHECK(f->api.DeSerializeFMUstate(c, bytes, size, &copy), fmi2OK); /* overwrite in place */
+
+    /* Continue, restore, continue again: the same outputs. */
+    run_steps(f, c, d, mid, mid + len, a);
+    CHECK(f->api.SetFMUstate(c, saved), fmi2OK);
+    run_steps(f, c, d, mid, mid + len, b);
+    if (memcmp(a, b, len * f->n_outputs * sizeof(double))) die("restored state diverges");
+
+    /* The deserialized state in a second instance: the same outputs again. */
+    fmi2Component c2 = instantiate(f, "host-second");
+    CHECK(f->api.SetFMUstate(c2, copy), fmi2OK);
+    run_steps(f, c2, d, mid, mid + len, b);
+    if (memcmp(a, b, len * f->n_outputs * sizeof(double))) die("state in another instance diverges");
+    CHECK(f->api.FreeFMUstate(c2, &copy), fmi2OK);
+    if (copy) die("fmi2FreeFMUstate left the pointer set");
+    f->api.FreeInstance(c2);
+
+    /* Finish the schedule from the restored point. */
+    CHECK(f->api.SetFMUstate(c, saved), fmi2OK);
+    CHECK(f->api.FreeFMUstate(c, &saved), fmi2OK);
+    run_steps(f, c, d, mid, last, NULL);
+    fmi2Real status_time = 0, soc = 0, energy = 0;
+    CHECK(f->api.GetRealStatus(c, fmi2LastSuccessfulTime, &status_time), fmi2OK);
+    CHECK(f->api.GetReal(c, &f->vr_soc, 1, &soc), fmi2OK);
+    CHECK(f->api.GetReal(c, &f->vr_battery_energy, 1, &energy), fmi2OK);
+    if (fabs(status_time - d->t[last]) > 1e-6) die("time %g, expected %g", status_time, d->t[last]);
+    printf("schedule: %zu steps, end time %g s, SOC %.6f, battery energy %.1f J\n", last,
+           status_time, soc, energy);
+
+    /* Rejected calls and their messages (error paths allocate too). */
+    expect_errors = 1;
+    long before = errors_logged;
+    const fmi2ValueReference bad_vr = 99999;
+    const double nan_value = NAN;
+    CHECK(f->api.GetReal(c, NULL, 3, out), fmi2Error);
+    CHECK(f->api.SetReal(c, &bad_vr, 1, &nan_value), fmi2Error);
+    CHECK(f->api.SetReal(c, &f->vr_speed, 1, &nan_value), fmi2Error);
+    CHECK(f->api.ExitInitializationMode(c), fmi2Error);
+    CHECK(f->api.DoStep(c, 0.0, -1.0, fmi2True), fmi2Error);
+    CHECK(f->api.DeSerializeFMUstate(c, bytes, 10, &copy), fmi2Error);
+    CHECK(f->api.GetDirectionalDerivative(c, NULL, 0, NULL, 0, NULL, NULL), fmi2Error);
+    CHECK(f->api.DoStep(NULL, 0.0, 1.0, fmi2True), fmi2Error);
+    if (errors_logged - before != 7) die("%ld error messages, expected 7", errors_logged - before);
+    f->api.FreeInstance(NULL);
+    expect_errors = 0;
+
+    CHECK(f->api.Terminate(c), fmi2OK);
+    CHECK(f->api.Reset(c), fmi2OK);
+    initialize(f, c, d->t[0]);
+    run_steps(f, c, d, 0, len, b);
+    f->api.FreeInstance(c);
+    free(bytes);
+
+    /* Instantiate/free cycles, each setting inputs and taking and dropping a state; every
+     * 100th also initializes and steps. */
+    for (int i = 0; i < cycles; i++) {
+        fmi2Component ci = instantiate(f, "host-cycle");
+        const fmi2ValueReference in_vr[3] = {f->vr_speed, f->vr_drive, f->vr_brake};
+        const double in[3] = {10.0, 300.0, 0.0};
+        CHECK(f->api.SetReal(ci, in_vr, 3, in), fmi2OK);
+        fmi2FMUstate s = NULL;
+        CHECK(f->api.GetFMUstate(ci, &s), fmi2OK);
+        CHECK(f->api.FreeFMUstate(ci, &s), fmi2OK);
+        if (i % 100 == 0) {
+            initialize(f, ci, 0.0);
+            run_steps(f, ci, d, 0, 10, NULL);
+        }
+        f->api.FreeInstance(ci);
+    }
+    printf("cycles: %d instantiate/free\n", cycles);
+    free(a);
+    free(b);
+    return 0;
+}
+
+/* ------------------------------------------------------------------ benchmark */
+
+static double now_ns(void) {
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
+
+static int compare(const void *x, const void *y) {
+    double a = *(const double *)x, b = *(const double *)y;
+    return (a > b) - (a < b);
+}
+
+/* The q-quantile (0..1) of n sorted values. */
+static double quantile(const double *sorted, size_t n, double q) {
+    size_t i = (size_t)(q * (double)(n - 1) + 0.5);
+    return sorted[i < n ? i : n - 1];
+}
+
+/* The median cost of reading the clock twice back to back, subtracted from each step. */
+static double timer_cost_ns(void) {
+    enum { N = 20001 };
+    static double d[N];
+    for (int i = 0; i < N; i++) {
+        double a = now_ns();
+        d[i] = now_ns() - a;
+    }
+    qsort(d, N, sizeof(double), compare);
+    return d[N / 2];
+}
+
+/* The configuration of one benchmarked FMU run. */
+typedef struct {
+    const char *label;
+    const Fmu *fmu;
+    int loss_model; /* 1 exact, 2 table; 0 = the FMU has no such parameter */
+} Case;
+
+typedef struct {
+    double step_median, step_p10, step_p90; /* per step, timer cost subtracted */
+    double run_mean, run_min, run_max;      /* whole run / steps, no per-step timers */
+    double init_median, init_min, init_max; /* fmi2Instantiate .. ExitInitializationMode */
+    HeapCalls heap;                         /* during the per-step FMI calls */
+    size_t steps;
+} Result;
+
+/* Instantiate (and the loss model) .. fmi2ExitInitializationMode, timed. */
+static fmi2Component start(const Case *k, double t0, double *init_ns) {
+    double a = now_ns();
+    fmi2Component c = instantiate(k->fmu, "host-bench");
+    if (k->loss_model) {
+        if (k->fmu->vr_loss_model == NO_VR)
+            die("%s has no loss_model parameter", k->fmu->identifier);
+        CHECK(k->fmu->api.SetInteger(c, &k->fmu->vr_loss_model, 1, &k->loss_model), fmi2OK);
+    }
+    initialize(k->fmu, c, t0);
+    *init_ns = now_ns() - a;
+    return c;
+}
+
+/* Each rep runs the whole schedule twice, on fresh instances: once timing the whole run
+ * (the mean per step, free of timer overhead), once timing every step (the distribution).
+ * Heap calls are counted around the FMI calls of every step. */
+static Result bench(const Case *k, const Demand *d, int reps, double timer_ns) {
+    size_t steps = d->n - 1;
+    double h = d->t[1] - d->t[0];
+    double *ns = malloc(steps * (size_t)reps * sizeof(double));
+    double *run = malloc((size_t)reps * sizeof(double));
+    double *init = malloc(2 * (size_t)reps * sizeof(double));
+    double out[64];
+    if (!ns || !run || !init) die("out of memory");
+    HeapCalls heap = {0, 0, 0, 0, 0};
+    for (int r = 0; r < reps; r++) {
+        fmi2Component c = start(k, d->t[0], &init[2 * r]);
+        HeapCalls before = heap_snapshot();
+        count_heap(1);
+        double a = now_ns();
+        for (size_t i = 0; i < steps; i++) {
+            if (step(k->fmu, c, d, i, h, out) != fmi2OK) die("%s: step %zu failed", k->label, i);
+        }
+        run[r] = (now_ns() - a) / (double)steps;
+        count_heap(0);
+        HeapCalls whole = heap_since(before);
+        k->fmu->api.FreeInstance(c);
+
+        c = start(k, d->t[0], &init[2 * r + 1]);
+        before = heap_snapshot();
+        for (size_t i = 0; i < steps; i++) {
+            count_heap(1);
+            double s0 = now_ns();
+            fmi2Status s = step(k->fmu, c, d, i, h, out);
+            double s1 = now_ns();
+            count_heap(0);
+            if (s != fmi2OK) die("%s: step %zu failed", k->label, i);
+            ns[(size_t)r * steps + i] = s1 - s0 - timer_ns;
+        }
+        HeapCalls timed = heap_since(before);
+        k->fmu->api.FreeInstance(c);
+        heap.malloc += whole.malloc + timed.malloc;
+        heap.calloc += whole.calloc + timed.calloc;
+        heap.realloc += whole.realloc + timed.realloc;
+        heap.free += whole.free + timed.free;
+        heap.aligned += whole.aligned + timed.aligned;
+    }
+    size_t n = steps * (size_t)reps;
+    qsort(ns, n, sizeof(double), compare);
+    qsort(run, (size_t)reps, sizeof(double), compare);
+    qsort(init, 2 * (size_t)reps, sizeof(double), compare);
+    Result res = {quantile(ns, n, 0.5), quantile(ns, n, 0.1), quantile(ns, n, 0.9),
+                  quantile(run, (size_t)reps, 0.5), run[0], run[reps - 1],
+                  quantile(init, 2 * (size_t)reps, 0.5) / 1e6, init[0] / 1e6,
+                  init[2 * reps - 1] / 1e6, heap, 2 * n};
+    free(ns);
+    free(run);
+    free(init);
+    return res;
+}
+
+static void print_result(const Case *k, const Result *r) {
+    printf("bench %-5s: step median %6.0f ns (p10 %6.0f, p90 %6.0f) | whole run %6.0f "
+           "ns/step (min %.0f, max %.0f) | init median %7.3f ms (min %.3f, max %.3f) | "
+           "heap calls ",
+           k->label, r->step_median, r->step_p10, r->step_p90, r->run_mean, r->run_min,
+           r->run_max, r->init_median, r->init_min, r->init_max);
+    if (COUNTING_BUILD)
+        printf("%ld in %zu steps (malloc %ld, calloc %ld, realloc %ld, free %ld, aligned %ld)\n",
+               heap_total(&r->heap), r->steps, r->heap.malloc, r->heap.calloc,
+               r->heap.realloc, r->heap.free, r->heap.aligned);
+    else
+        printf("not counted (host built without -DCOUNT_ALLOCATIONS)\n");
+}
+
 /* The demand resampled at `hz` (linear interpolation between the schedule's samples). */
 static Demand resample(const Demand *d, double hz) {
     double t0 = d->t[0], t1 = d->t[d->n - 1];
@@ -277,230 +652,124 @@ static Demand resample(const Demand *d, double hz) {
     return r;
 }
 
-/* ------------------------------------------------------------------ checks */
-
-static char resource_uri[4200];
-
-#define CHECK(call, expected)                                                          \
-    do {                                                                               \
-        fmi2Status s_ = (call);                                                        \
-        if (s_ != (expected)) die("%s:%d: %s returned %d, expected %d", __FILE__,      \
-                                  __LINE__, #call, (int)s_, (int)(expected));          \
-    } while (0)
-
-static fmi2Component instantiate(const char *name) {
-    fmi2Component c = fmi.Instantiate(name, fmi2CoSimulation, guid, resource_uri, &callbacks,
-                                      fmi2False, fmi2False);
-    if (!c) die("fmi2Instantiate(%s) failed", name);
-    return c;
+/* The cases selected by --loss-model, the floor first when given. */
+static size_t cases(const Fmu *rb, const Fmu *floor_fmu, const char *loss, Case *out) {
+    size_t n = 0;
+    if (floor_fmu) out[n++] = (Case){"floor", floor_fmu, 0};
+    if (!strcmp(loss, "table") || !strcmp(loss, "both")) out[n++] = (Case){"table", rb, 2};
+    if (!strcmp(loss, "exact") || !strcmp(loss, "both")) out[n++] = (Case){"exact", rb, 1};
+    return n;
 }
 
-static void initialize(fmi2Component c, double start) {
-    CHECK(fmi.SetupExperiment(c, fmi2False, 0.0, start, fmi2False, 0.0), fmi2OK);
-    CHECK(fmi.EnterInitializationMode(c), fmi2OK);
-    CHECK(fmi.ExitInitializationMode(c), fmi2OK);
-}
-
-/* One step: the 3 inputs, fmi2DoStep, every Real output. */
-static fmi2Status step(fmi2Component c, const Demand *d, size_t k, double h, double *out) {
-    const fmi2ValueReference in_vr[3] = {vr_speed, vr_drive, vr_brake};
-    const double in[3] = {d->speed[k], d->drive[k], d->brake[k]};
-    fmi2Status s = fmi.SetReal(c, in_vr, 3, in);
-    if (s != fmi2OK) return s;
-    s = fmi.DoStep(c, d->t[k], h, fmi2True);
-    if (s != fmi2OK) return s;
-    return fmi.GetReal(c, outputs, n_outputs, out);
-}
-
-/* Steps `from` to `to`; the outputs of each step go to `trace` (rows of n_outputs) when it
- * is not NULL, which must then hold to - from rows. */
-static void run_steps(fmi2Component c, const Demand *d, size_t from, size_t to, double *trace) {
-    double out[64];
-    for (size_t k = from; k < to; k++) {
-        double *row = trace ? trace + (k - from) * n_outputs : out;
-        CHECK(step(c, d, k, d->t[k + 1] - d->t[k], row), fmi2OK);
-    }
-}
-
-/* The whole schedule, FMU states (get/set/serialize/deserialize, across instances) and
- * instantiate/free cycles. */
-static int check_run(const Demand *d, int cycles) {
-    double out[64];
-    size_t last = d->n - 1, mid = last / 2, len = last - mid < 100 ? last - mid : 100;
-    double *a = malloc(len * n_outputs * sizeof(double));
-    double *b = malloc(len * n_outputs * sizeof(double));
-    if (!a || !b) die("out of memory");
-
-    if (strcmp(fmi.GetVersion(), "2.0") || strcmp(fmi.GetTypesPlatform(), "default"))
-        die("wrong version or types platform");
-    fmi2Component c = instantiate("host-schedule");
-    initialize(c, d->t[0]);
-    run_steps(c, d, 0, mid, NULL);
-
-    /* Save, serialize, deserialize. */
-    fmi2FMUstate saved = NULL, copy = NULL;
-    size_t size = 0;
-    CHECK(fmi.GetFMUstate(c, &saved), fmi2OK);
-    CHECK(fmi.GetFMUstate(c, &saved), fmi2OK); /* overwrite in place */
-    CHECK(fmi.SerializedFMUstateSize(c, saved, &size), fmi2OK);
-    fmi2Byte *bytes = malloc(size);
-    if (!bytes) die("out of memory");
-    CHECK(fmi.SerializeFMUstate(c, saved, bytes, size), fmi2OK);
-    CHECK(fmi.DeSerializeFMUstate(c, bytes, size, &copy), fmi2OK);
-    CHECK(fmi.DeSerializeFMUstate(c, bytes, size, &copy), fmi2OK); /* overwrite in place */
-
-    /* Continue, restore, continue again: the same outputs. */
-    run_steps(c, d, mid, mid + len, a);
-    CHECK(fmi.SetFMUstate(c, saved), fmi2OK);
-    run_steps(c, d, mid, mid + len, b);
-    if (memcmp(a, b, len * n_outputs * sizeof(double))) die("restored state diverges");
-
-    /* The deserialized state in a second instance: the same outputs again. */
-    fmi2Component c2 = instantiate("host-second");
-    CHECK(fmi.SetFMUstate(c2, copy), fmi2OK);
-    run_steps(c2, d, mid, mid + len, b);
-    if (memcmp(a, b, len * n_outputs * sizeof(double))) die("state in another instance diverges");
-    CHECK(fmi.FreeFMUstate(c2, &copy), fmi2OK);
-    if (copy) die("fmi2FreeFMUstate left the pointer set");
-    fmi.FreeInstance(c2);
-
-    /* Finish the schedule from the restored point. */
-    CHECK(fmi.SetFMUstate(c, saved), fmi2OK);
-    CHECK(fmi.FreeFMUstate(c, &saved), fmi2OK);
-    run_steps(c, d, mid, last, NULL);
-    fmi2Real status_time = 0, soc = 0, energy = 0;
-    CHECK(fmi.GetRealStatus(c, fmi2LastSuccessfulTime, &status_time), fmi2OK);
-    CHECK(fmi.GetReal(c, &vr_soc, 1, &soc), fmi2OK);
-    CHECK(fmi.GetReal(c, &vr_battery_energy, 1, &energy), fmi2OK);
-    if (fabs(status_time - d->t[last]) > 1e-6) die("time %g, expected %g", status_time, d->t[last]);
-    printf("schedule: %zu steps, end time %g s, SOC %.6f, battery energy %.1f J\n", last,
-           status_time, soc, energy);
-
-    /* Rejected calls and their messages (error paths allocate too). */
-    expect_errors = 1;
-    long before = errors_logged;
-    const fmi2ValueReference bad_vr = 99999;
-    const double nan_value = NAN;
-    CHECK(fmi.GetReal(c, NULL, 3, out), fmi2Error);
-    CHECK(fmi.SetReal(c, &bad_vr, 1, &nan_value), fmi2Error);
-    CHECK(fmi.SetReal(c, &vr_speed, 1, &nan_value), fmi2Error);
-    CHECK(fmi.ExitInitializationMode(c), fmi2Error);
-    CHECK(fmi.DoStep(c, 0.0, -1.0, fmi2True), fmi2Error);
-    CHECK(fmi.DeSerializeFMUstate(c, bytes, 10, &copy), fmi2Error);
-    CHECK(fmi.GetDirectionalDerivative(c, NULL, 0, NULL, 0, NULL, NULL), fmi2Error);
-    CHECK(fmi.DoStep(NULL, 0.0, 1.0, fmi2True), fmi2Error);
-    if (errors_logged - before != 7) die("%ld error messages, expected 7", errors_logged - before);
-    fmi.FreeInstance(NULL);
-    expect_errors = 0;
-
-    CHECK(fmi.Terminate(c), fmi2OK);
-    CHECK(fmi.Reset(c), fmi2OK);
-    initialize(c, d->t[0]);
-    run_steps(c, d, 0, len, b);
-    fmi.FreeInstance(c);
-    free(bytes);
-
-    /* Instantiate/free cycles, each setting inputs and taking and dropping a state; every
-     * 100th also initializes and steps. */
-    for (int i = 0; i < cycles; i++) {
-        fmi2Component ci = instantiate("host-cycle");
-        const fmi2ValueReference in_vr[3] = {vr_speed, vr_drive, vr_brake};
-        const double in[3] = {10.0, 300.0, 0.0};
-        CHECK(fmi.SetReal(ci, in_vr, 3, in), fmi2OK);
-        fmi2FMUstate s = NULL;
-        CHECK(fmi.GetFMUstate(ci, &s), fmi2OK);
-        CHECK(fmi.FreeFMUstate(ci, &s), fmi2OK);
-        if (i % 100 == 0) {
-            initialize(ci, 0.0);
-            run_steps(ci, d, 0, 10, NULL);
-        }
-        fmi.FreeInstance(ci);
-    }
-    printf("cycles: %d instantiate/free\n", cycles);
-    free(a);
-    free(b);
-    return 0;
-}
-
-/* ------------------------------------------------------------------ benchmark */
-
-static double now_ns(void) {
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
-}
-
-static int compare(const void *x, const void *y) {
-    double a = *(const double *)x, b = *(const double *)y;
-    return (a > b) - (a < b);
-}
-
-static void bench(const Demand *raw, double hz, int reps, int loss_model) {
+static void run_bench(const Fmu *rb, const Fmu *floor_fmu, const Demand *raw, double hz,
+                      int reps, const char *loss) {
     Demand d = resample(raw, hz);
-    size_t steps = d.n - 1;
-    double *ns = malloc(steps * (size_t)reps * sizeof(double));
-    double out[64];
-    if (!ns) die("out of memory");
-    double t_init = 0, t_total = 0;
-    for (int r = 0; r < reps; r++) {
-        fmi2Component c = instantiate("host-bench");
-        CHECK(fmi.SetInteger(c, &vr_loss_model, 1, &loss_model), fmi2OK);
-        double t0 = now_ns();
-        initialize(c, d.t[0]);
-        t_init += now_ns() - t0;
-        double h = 1.0 / hz;
-        double run0 = now_ns();
-        for (size_t k = 0; k < steps; k++) {
-            double s0 = now_ns();
-            CHECK(step(c, &d, k, h, out), fmi2OK);
-            ns[(size_t)r * steps + k] = now_ns() - s0;
-        }
-        t_total += now_ns() - run0;
-        fmi.FreeInstance(c);
+    double timer = timer_cost_ns();
+    printf("bench: %zu steps at %g Hz, %d reps x 2 runs per case, single thread; timer cost "
+           "%.0f ns subtracted from each step\n", d.n - 1, hz, reps, timer);
+    Case k[3];
+    Result r[3];
+    size_t n = cases(rb, floor_fmu, loss, k);
+    for (size_t i = 0; i < n; i++) {
+        r[i] = bench(&k[i], &d, reps, timer);
+        print_result(&k[i], &r[i]);
     }
-    size_t n = steps * (size_t)reps;
-    qsort(ns, n, sizeof(double), compare);
-    printf("bench %s: %zu steps x %d at %g Hz: median %.0f ns/step, p90 %.0f ns, "
-           "mean %.0f ns (whole run), initialization %.1f ms\n",
-           loss_model == 1 ? "exact" : "table", steps, reps, hz, ns[n / 2], ns[n * 9 / 10],
-           t_total / (double)n, t_init / reps / 1e6);
-    free(ns);
+    if (floor_fmu) {
+        for (size_t i = 1; i < n; i++)
+            printf("bench %s/floor: %.2fx per-step median, %.2fx whole run\n", k[i].label,
+                   r[i].step_median / r[0].step_median, r[i].run_mean / r[0].run_mean);
+    }
     free_demand(&d);
+}
+
+/* Runs `steps` steps of each case with every heap call counted; non-zero if any. */
+static int count_allocations(const Fmu *rb, const Fmu *floor_fmu, const Demand *raw,
+                             size_t steps) {
+    if (!COUNTING_BUILD) die("--count-allocations needs the host built with -DCOUNT_ALLOCATIONS");
+    Demand d = resample(raw, 10.0);
+    if (steps > d.n - 1) steps = d.n - 1;
+    /* The counter sees the library's heap calls (interposition works): instantiation
+     * allocates. */
+    HeapCalls before = heap_snapshot();
+    count_heap(1);
+    fmi2Component probe = instantiate(rb, "host-probe");
+    count_heap(0);
+    HeapCalls in_instantiate = heap_since(before);
+    if (heap_total(&in_instantiate) == 0)
+        die("no heap call counted in fmi2Instantiate: malloc interposition is not active");
+    printf("heap calls in fmi2Instantiate: %ld (the counter sees the library's calls)\n",
+           heap_total(&in_instantiate));
+    rb->api.FreeInstance(probe);
+    Case k[3];
+    size_t n = cases(rb, floor_fmu, "both", k);
+    int bad = 0;
+    for (size_t i = 0; i < n; i++) {
+        double init;
+        fmi2Component c = start(&k[i], d.t[0], &init);
+        double out[64];
+        HeapCalls b = heap_snapshot();
+        for (size_t s = 0; s < steps; s++) {
+            count_heap(1);
+            fmi2Status st = step(k[i].fmu, c, &d, s, d.t[1] - d.t[0], out);
+            count_heap(0);
+            if (st != fmi2OK) die("%s: step %zu failed", k[i].label, s);
+        }
+        HeapCalls h = heap_since(b);
+        k[i].fmu->api.FreeInstance(c);
+        printf("heap calls %s: %ld in %zu steps (malloc %ld, calloc %ld, realloc %ld, free %ld, "
+               "aligned %ld)\n", k[i].label, heap_total(&h), steps, h.malloc, h.calloc,
+               h.realloc, h.free, h.aligned);
+        bad |= heap_total(&h) != 0;
+    }
+    free_demand(&d);
+    return bad;
 }
 
 int main(int argc, char **argv) {
     if (argc < 3) {
-        fprintf(stderr, "usage: %s FMU_DIR DEMAND_CSV [--cycles N] | [--bench [--hz H] "
-                        "[--reps R] [--loss-model exact|table|both]]\n", argv[0]);
+        fprintf(stderr, "usage: %s FMU_DIR DEMAND_CSV [--cycles N] | --bench [--floor DIR] "
+                        "[--hz H] [--reps R] [--loss-model exact|table|both|none] | "
+                        "--count-allocations [--steps N] [--floor DIR]\n", argv[0]);
         return 2;
     }
-    const char *dir = argv[1];
-    int cycles = 1000, do_bench = 0, reps = 3;
+    int cycles = 1000, do_bench = 0, do_count = 0, reps = 5;
+    long steps = 300;
     double hz = 10.0;
-    const char *loss = "both";
+    const char *loss = "both", *floor_dir = NULL;
     for (int i = 3; i < argc; i++) {
         if (!strcmp(argv[i], "--cycles") && i + 1 < argc) cycles = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--bench")) do_bench = 1;
+        else if (!strcmp(argv[i], "--count-allocations")) do_count = 1;
+        else if (!strcmp(argv[i], "--steps") && i + 1 < argc) steps = atol(argv[++i]);
+        else if (!strcmp(argv[i], "--floor") && i + 1 < argc) floor_dir = argv[++i];
         else if (!strcmp(argv[i], "--hz") && i + 1 < argc) hz = atof(argv[++i]);
         else if (!strcmp(argv[i], "--reps") && i + 1 < argc) reps = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--loss-model") && i + 1 < argc) loss = argv[++i];
         else die("unknown argument %s", argv[i]);
     }
-    if (dir[0] != '/') die("FMU_DIR must be an absolute path");
-    snprintf(resource_uri, sizeof resource_uri, "file://%s/resources", dir);
-    load(dir);
-    read_model_description(dir);
+    if (reps < 1 || !(hz > 0) || steps < 1) die("--reps, --hz and --steps must be positive");
+    if (strcmp(loss, "exact") && strcmp(loss, "table") && strcmp(loss, "both") &&
+        strcmp(loss, "none"))
+        die("--loss-model %s: exact, table, both or none (the floor FMU only)", loss);
+    static Fmu rb, floor_fmu;
+    load(&rb, argv[1]);
+    if (floor_dir) load(&floor_fmu, floor_dir);
     Demand d = read_demand(argv[2]);
     int rc = 0;
     if (do_bench) {
-        if (strcmp(loss, "table")) bench(&d, hz, reps, 1);
-        if (strcmp(loss, "exact")) bench(&d, hz, reps, 2);
+        run_bench(&rb, floor_dir ? &floor_fmu : NULL, &d, hz, reps, loss);
+    } else if (do_count) {
+        rc = count_allocations(&rb, floor_dir ? &floor_fmu : NULL, &d, (size_t)steps);
     } else {
-        rc = check_run(&d, cycles);
+        if (rb.vr_soc == NO_VR || rb.vr_battery_energy == NO_VR || rb.vr_loss_model == NO_VR)
+            die("the check run needs RegenBlend's battery.soc, energy.battery and loss_model");
+        rc = check_run(&rb, &d, cycles);
     }
     free_demand(&d);
-    dlclose(library);
-    if (!do_bench && errors_logged != 7) die("%ld error messages in all, expected 7", errors_logged);
-    printf("ok\n");
+    dlclose(rb.library);
+    if (floor_dir) dlclose(floor_fmu.library);
+    if (!do_bench && !do_count && errors_logged != 7)
+        die("%ld error messages in all, expected 7", errors_logged);
+    if (rc == 0) printf("ok\n");
     return rc;
 }

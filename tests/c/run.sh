@@ -2,13 +2,25 @@
 # Builds the C host (tests/c/host.c) with the system gcc and runs it on the packed FMU.
 #   bash tests/c/run.sh                       check run (schedule, FMU states, 1,000 cycles)
 #   bash tests/c/run.sh --valgrind            the same under valgrind memcheck
-#   bash tests/c/run.sh --bench [host args]   per-step cost on FTP at 10 Hz (exact and table)
+#   bash tests/c/run.sh --bench [host args]   issue 7's FMU benchmark: per-step cost
+#                                             (fmi2SetReal of 3 inputs + fmi2DoStep +
+#                                             fmi2GetReal of every Real output) on FTP at
+#                                             10 Hz for the floor FMU (fmu/floor, built
+#                                             here), table and exact mode; initialization
+#                                             time; heap calls on the per-step path
+#   bash tests/c/run.sh --count-allocations [host args]
+#                                             heap calls during 300 steps (table, exact):
+#                                             exits non-zero unless 0
 # Needs `cargo build --release` first (target/fmu/RegenBlend.fmu, target/release/regenblend).
+# A benchmark, not a test: figures vary with the machine's load (single-threaded host).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 work=$(mktemp -d "${TMPDIR:-/tmp}/regenblend-host.XXXXXX")
 trap 'rm -rf "$work"' EXIT
-gcc -std=c11 -O2 -g -Wall -Wextra -Werror -o "$work/host" tests/c/host.c -ldl -lm
+flags=(-std=c11 -O2 -g -Wall -Wextra -Werror)
+gcc "${flags[@]}" -o "$work/host" tests/c/host.c -ldl -lm
+# The counting host defines malloc & co.; -rdynamic exports them to the dlopen'ed library.
+gcc "${flags[@]}" -DCOUNT_ALLOCATIONS -rdynamic -o "$work/host-count" tests/c/host.c -ldl -lm
 unzip -q target/fmu/RegenBlend.fmu -d "$work/fmu"
 schedule=udds
 [ "${1:-}" = "--bench" ] && schedule=ftp
@@ -19,7 +31,15 @@ case "${1:-}" in
       "$work/host" "$work/fmu" "$work/demand.csv" ;;
   --bench)
     shift
-    "$work/host" "$work/fmu" "$work/demand.csv" --bench "$@" ;;
+    # The floor FMU: the same FMI layer, same release profile, outputs = inputs.
+    cargo build --release --quiet -p regenblend-fmu-floor
+    target/release/write-floor-fmu --out "$work/floor"
+    mkdir -p "$work/floor/binaries/linux64"
+    cp target/release/libregenblend_fmu_floor.so "$work/floor/binaries/linux64/Floor.so"
+    "$work/host-count" "$work/fmu" "$work/demand.csv" --bench --floor "$work/floor" "$@" ;;
+  --count-allocations)
+    shift
+    "$work/host-count" "$work/fmu" "$work/demand.csv" --count-allocations "$@" ;;
   *)
     "$work/host" "$work/fmu" "$work/demand.csv" "$@" ;;
 esac
