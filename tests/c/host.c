@@ -558,61 +558,60 @@ static fmi2Component start(const Case *k, double t0, double *init_ns) {
     return c;
 }
 
-/* Each rep runs the whole schedule twice, on fresh instances: once timing the whole run
- * (the mean per step, free of timer overhead), once timing every step (the distribution).
- * Heap calls are counted around the FMI calls of every step. */
-static Result bench(const Case *k, const Demand *d, int reps, double timer_ns) {
-    size_t steps = d->n - 1;
-    double h = d->t[1] - d->t[0];
-    double *ns = malloc(steps * (size_t)reps * sizeof(double));
-    double *run = malloc((size_t)reps * sizeof(double));
-    double *init = malloc(2 * (size_t)reps * sizeof(double));
-    double out[64];
-    if (!ns || !run || !init) die("out of memory");
-    HeapCalls heap = {0, 0, 0, 0, 0};
-    for (int r = 0; r < reps; r++) {
-        fmi2Component c = start(k, d->t[0], &init[2 * r]);
-        HeapCalls before = heap_snapshot();
-        count_heap(1);
-        double a = now_ns();
-        for (size_t i = 0; i < steps; i++) {
-            if (step(k->fmu, c, d, i, h, out) != fmi2OK) die("%s: step %zu failed", k->label, i);
-        }
-        run[r] = (now_ns() - a) / (double)steps;
-        count_heap(0);
-        HeapCalls whole = heap_since(before);
-        k->fmu->api.FreeInstance(c);
+/* Samples of one case, filled rep by rep. */
+typedef struct {
+    double *ns, *run, *init;
+    HeapCalls heap;
+} Samples;
 
-        c = start(k, d->t[0], &init[2 * r + 1]);
-        before = heap_snapshot();
-        for (size_t i = 0; i < steps; i++) {
-            count_heap(1);
-            double s0 = now_ns();
-            fmi2Status s = step(k->fmu, c, d, i, h, out);
-            double s1 = now_ns();
-            count_heap(0);
-            if (s != fmi2OK) die("%s: step %zu failed", k->label, i);
-            ns[(size_t)r * steps + i] = s1 - s0 - timer_ns;
-        }
-        HeapCalls timed = heap_since(before);
-        k->fmu->api.FreeInstance(c);
-        heap.malloc += whole.malloc + timed.malloc;
-        heap.calloc += whole.calloc + timed.calloc;
-        heap.realloc += whole.realloc + timed.realloc;
-        heap.free += whole.free + timed.free;
-        heap.aligned += whole.aligned + timed.aligned;
+static void add_heap(HeapCalls *sum, HeapCalls h) {
+    sum->malloc += h.malloc, sum->calloc += h.calloc, sum->realloc += h.realloc;
+    sum->free += h.free, sum->aligned += h.aligned;
+}
+
+/* One rep of a case runs the whole schedule twice, on fresh instances: once timing the
+ * whole run (the mean per step, free of timer overhead), once timing every step (the
+ * distribution). Heap calls are counted around the FMI calls of every step. */
+static void bench_rep(const Case *k, const Demand *d, int r, double timer_ns, Samples *out) {
+    size_t steps = d->n - 1;
+    double h = d->t[1] - d->t[0], out_values[64];
+    fmi2Component c = start(k, d->t[0], &out->init[2 * r]);
+    HeapCalls before = heap_snapshot();
+    count_heap(1);
+    double a = now_ns();
+    for (size_t i = 0; i < steps; i++) {
+        if (step(k->fmu, c, d, i, h, out_values) != fmi2OK) die("%s: step %zu failed", k->label, i);
     }
-    size_t n = steps * (size_t)reps;
-    qsort(ns, n, sizeof(double), compare);
-    qsort(run, (size_t)reps, sizeof(double), compare);
-    qsort(init, 2 * (size_t)reps, sizeof(double), compare);
-    Result res = {quantile(ns, n, 0.5), quantile(ns, n, 0.1), quantile(ns, n, 0.9),
-                  quantile(run, (size_t)reps, 0.5), run[0], run[reps - 1],
-                  quantile(init, 2 * (size_t)reps, 0.5) / 1e6, init[0] / 1e6,
-                  init[2 * reps - 1] / 1e6, heap, 2 * n};
-    free(ns);
-    free(run);
-    free(init);
+    out->run[r] = (now_ns() - a) / (double)steps;
+    count_heap(0);
+    add_heap(&out->heap, heap_since(before));
+    k->fmu->api.FreeInstance(c);
+
+    c = start(k, d->t[0], &out->init[2 * r + 1]);
+    before = heap_snapshot();
+    double *ns = out->ns + (size_t)r * steps;
+    for (size_t i = 0; i < steps; i++) {
+        count_heap(1);
+        double s0 = now_ns();
+        fmi2Status s = step(k->fmu, c, d, i, h, out_values);
+        double s1 = now_ns();
+        count_heap(0);
+        if (s != fmi2OK) die("%s: step %zu failed", k->label, i);
+        ns[i] = s1 - s0 - timer_ns;
+    }
+    add_heap(&out->heap, heap_since(before));
+    k->fmu->api.FreeInstance(c);
+}
+
+static Result summarize(Samples *x, size_t steps, int reps) {
+    size_t n = steps * (size_t)reps, m = 2 * (size_t)reps;
+    qsort(x->ns, n, sizeof(double), compare);
+    qsort(x->run, (size_t)reps, sizeof(double), compare);
+    qsort(x->init, m, sizeof(double), compare);
+    Result res = {quantile(x->ns, n, 0.5), quantile(x->ns, n, 0.1), quantile(x->ns, n, 0.9),
+                  quantile(x->run, (size_t)reps, 0.5), x->run[0], x->run[reps - 1],
+                  quantile(x->init, m, 0.5) / 1e6, x->init[0] / 1e6, x->init[m - 1] / 1e6,
+                  x->heap, 2 * n};
     return res;
 }
 
@@ -664,15 +663,30 @@ static size_t cases(const Fmu *rb, const Fmu *floor_fmu, const char *loss, Case 
 static void run_bench(const Fmu *rb, const Fmu *floor_fmu, const Demand *raw, double hz,
                       int reps, const char *loss) {
     Demand d = resample(raw, hz);
+    size_t steps = d.n - 1;
     double timer = timer_cost_ns();
-    printf("bench: %zu steps at %g Hz, %d reps x 2 runs per case, single thread; timer cost "
-           "%.0f ns subtracted from each step\n", d.n - 1, hz, reps, timer);
+    printf("bench: %zu steps at %g Hz, %d reps x 2 runs per case (cases interleaved, after "
+           "one warm-up run each), single thread; timer cost %.0f ns subtracted from each "
+           "step\n", steps, hz, reps, timer);
     Case k[3];
+    Samples x[3];
     Result r[3];
     size_t n = cases(rb, floor_fmu, loss, k);
     for (size_t i = 0; i < n; i++) {
-        r[i] = bench(&k[i], &d, reps, timer);
+        x[i].ns = malloc(steps * (size_t)reps * sizeof(double));
+        x[i].run = malloc((size_t)reps * sizeof(double));
+        x[i].init = malloc(2 * (size_t)reps * sizeof(double));
+        if (!x[i].ns || !x[i].run || !x[i].init) die("out of memory");
+        x[i].heap = (HeapCalls){0, 0, 0, 0, 0};
+        bench_rep(&k[i], &d, 0, timer, &x[i]); /* warm-up, overwritten by rep 0 */
+        x[i].heap = (HeapCalls){0, 0, 0, 0, 0};
+    }
+    for (int rep = 0; rep < reps; rep++)
+        for (size_t i = 0; i < n; i++) bench_rep(&k[i], &d, rep, timer, &x[i]);
+    for (size_t i = 0; i < n; i++) {
+        r[i] = summarize(&x[i], steps, reps);
         print_result(&k[i], &r[i]);
+        free(x[i].ns), free(x[i].run), free(x[i].init);
     }
     if (floor_fmu) {
         for (size_t i = 1; i < n; i++)
