@@ -128,34 +128,89 @@ pub struct Instance<M: FmuModel> {
     /// Position of `logCalls` in `M::log_categories()`, looked up once: `enter` asks on
     /// every call.
     log_calls: Option<usize>,
-    /// Value reference -> position in `M::variables()`.
-    by_vr: VrIndex,
+    /// Value reference -> getter, class and position in `M::variables()`.
+    by_vr: VrIndex<M>,
     /// Positions of the Real outputs in `M::variables()` (checked finite before a step).
     real_outputs: Vec<u32>,
 }
 
+/// The value class of a variable, as fmi2Get/Set functions see it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    Real,
+    /// Integer and enumeration variables (fmi2Get/SetInteger).
+    IntegerLike,
+    Boolean,
+}
+
+impl Class {
+    fn of(ty: &Type) -> Self {
+        match ty {
+            Type::Real { .. } => Class::Real,
+            Type::Integer | Type::Enumeration(_) => Class::IntegerLike,
+            Type::Boolean => Class::Boolean,
+        }
+    }
+
+    /// The class a call's `kind` (real, integer) flags ask for.
+    fn wanted(kind: (bool, bool)) -> Self {
+        match kind {
+            (true, _) => Class::Real,
+            (false, true) => Class::IntegerLike,
+            (false, false) => Class::Boolean,
+        }
+    }
+}
+
+/// What a lookup by value reference needs at hand: the getter and class without a trip
+/// through the variable's table entry (fmi2GetReal reads 26 values per step), and the
+/// position of the entry for everything else.
+struct Slot<M: 'static> {
+    get: fn(&M) -> Value,
+    position: u32,
+    class: Class,
+}
+
+impl<M> Clone for Slot<M> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<M> Copy for Slot<M> {}
+
 /// Finds a variable by value reference: a direct table when the references are dense
 /// enough (both models here), otherwise a binary search. Built once per instance; every
 /// fmi2Get/Set looks up each of its value references.
-enum VrIndex {
-    /// `table[vr]` is the position, or `u32::MAX` for no variable.
-    Dense(Vec<u32>),
-    /// (value reference, position), sorted.
-    Sorted(Vec<(u32, u32)>),
+enum VrIndex<M: 'static> {
+    /// `table[vr]`, `None` for no variable.
+    Dense(Vec<Option<Slot<M>>>),
+    /// (value reference, slot), sorted.
+    Sorted(Vec<(u32, Slot<M>)>),
 }
 
-impl VrIndex {
+impl<M> VrIndex<M> {
     /// The largest dense table, in entries per variable (plus a fixed allowance).
     const DENSE_SLACK: usize = 16;
 
-    fn new(vrs: impl Iterator<Item = u32>) -> Self {
-        let mut sorted: Vec<(u32, u32)> = vrs.zip(0..).collect();
-        sorted.sort_unstable();
+    fn new(variables: &'static [Variable<M>]) -> Self {
+        let mut sorted: Vec<(u32, Slot<M>)> = (0..)
+            .zip(variables)
+            .map(|(position, v)| {
+                let slot = Slot {
+                    get: v.get,
+                    position,
+                    class: Class::of(&v.ty),
+                };
+                (v.vr, slot)
+            })
+            .collect();
+        sorted.sort_unstable_by_key(|(vr, _)| *vr);
         let max = sorted.last().map_or(0, |(vr, _)| *vr as usize);
         if max < Self::DENSE_SLACK * sorted.len() + 1024 {
-            let mut table = vec![u32::MAX; max + 1];
-            for (vr, i) in &sorted {
-                table[*vr as usize] = *i;
+            let mut table = vec![None; max + 1];
+            for (vr, slot) in &sorted {
+                table[*vr as usize] = Some(*slot);
             }
             VrIndex::Dense(table)
         } else {
@@ -164,17 +219,19 @@ impl VrIndex {
     }
 
     #[inline]
-    fn position(&self, vr: u32) -> Option<usize> {
+    fn slot(&self, vr: u32) -> Option<Slot<M>> {
         match self {
-            VrIndex::Dense(table) => table
-                .get(vr as usize)
-                .filter(|i| **i != u32::MAX)
-                .map(|i| *i as usize),
+            VrIndex::Dense(table) => table.get(vr as usize).copied().flatten(),
             VrIndex::Sorted(sorted) => sorted
                 .binary_search_by_key(&vr, |(r, _)| *r)
                 .ok()
-                .map(|k| sorted[k].1 as usize),
+                .map(|k| sorted[k].1),
         }
+    }
+
+    #[inline]
+    fn position(&self, vr: u32) -> Option<usize> {
+        self.slot(vr).map(|s| s.position as usize)
     }
 }
 
@@ -238,7 +295,7 @@ impl<M: FmuModel> Instance<M> {
             .iter()
             .map(|(c, _)| logging_on || c.starts_with("logStatus"))
             .collect();
-        let by_vr = VrIndex::new(M::variables().iter().map(|v| v.vr));
+        let by_vr = VrIndex::new(M::variables());
         let real_outputs = (0..)
             .zip(M::variables())
             .filter(|(_, v)| v.causality == Causality::Output && matches!(v.ty, Type::Real { .. }))
@@ -469,12 +526,7 @@ impl<M: FmuModel> Instance<M> {
         real: bool,
         integer: bool,
     ) -> Result<(), Status> {
-        let ok = match v.ty {
-            Type::Real { .. } => real,
-            Type::Integer | Type::Enumeration(_) => integer,
-            Type::Boolean => !real && !integer,
-        };
-        if ok {
+        if Class::of(&v.ty) == Class::wanted((real, integer)) {
             Ok(())
         } else {
             Err(self.wrong_type(call, v))
@@ -511,15 +563,15 @@ impl<M: FmuModel> Instance<M> {
         if let Err(e) = self.refresh() {
             return self.reject(call, &e);
         }
-        for (vr, slot) in vrs.iter().zip(out.iter_mut()) {
-            let v = match self.lookup(call, *vr) {
-                Ok(v) => v,
-                Err(s) => return s,
+        let wanted = Class::wanted(kind);
+        for (vr, value) in vrs.iter().zip(out.iter_mut()) {
+            let Some(slot) = self.by_vr.slot(*vr) else {
+                return self.unknown_vr(call, *vr);
             };
-            if let Err(s) = self.check_type(call, v, kind.0, kind.1) {
-                return s;
+            if slot.class != wanted {
+                return self.wrong_type(call, &M::variables()[slot.position as usize]);
             }
-            *slot = read((v.get)(&self.model));
+            *value = read((slot.get)(&self.model));
         }
         Status::OK
     }
