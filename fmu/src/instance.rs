@@ -130,8 +130,9 @@ pub struct Instance<M: FmuModel> {
     log_calls: Option<usize>,
     /// Value reference -> getter, class and position in `M::variables()`.
     by_vr: VrIndex<M>,
-    /// Positions of the Real outputs in `M::variables()` (checked finite before a step).
-    real_outputs: Vec<u32>,
+    /// Getter and position in `M::variables()` of each Real output (checked finite before
+    /// a step).
+    real_outputs: Vec<(fn(&M) -> Value, u32)>,
 }
 
 /// The value class of a variable, as fmi2Get/Set functions see it.
@@ -169,6 +170,8 @@ struct Slot<M: 'static> {
     get: fn(&M) -> Value,
     position: u32,
     class: Class,
+    /// A settable input: an fmi2Set may write it in place (`set_inputs_in_place`).
+    settable_input: bool,
 }
 
 impl<M> Clone for Slot<M> {
@@ -201,6 +204,7 @@ impl<M> VrIndex<M> {
                     get: v.get,
                     position,
                     class: Class::of(&v.ty),
+                    settable_input: v.causality == Causality::Input && v.is_settable(),
                 };
                 (v.vr, slot)
             })
@@ -299,7 +303,7 @@ impl<M: FmuModel> Instance<M> {
         let real_outputs = (0..)
             .zip(M::variables())
             .filter(|(_, v)| v.causality == Causality::Output && matches!(v.ty, Type::Real { .. }))
-            .map(|(i, _)| i)
+            .map(|(i, v)| (v.get, i))
             .collect();
         Ok(Self {
             name: name.to_string(),
@@ -710,28 +714,29 @@ impl<M: FmuModel> Instance<M> {
         kind: (bool, bool),
         value: &impl Fn(T) -> Value,
     ) -> Option<Status> {
-        let inputs_only = vrs.len() <= IN_PLACE_SET
-            && vrs.iter().all(|vr| {
-                self.by_vr
-                    .position(*vr)
-                    .and_then(|i| M::variables().get(i))
-                    .is_some_and(|v| v.causality == Causality::Input)
-            });
-        if !inputs_only {
+        if vrs.len() > IN_PLACE_SET {
             return None;
         }
-        let mut undo = [(0_usize, Value::Real(0.0)); IN_PLACE_SET];
-        for (k, (vr, x)) in vrs.iter().zip(values).enumerate() {
-            let result = self.lookup(call, *vr).and_then(|v| {
-                self.check_type(call, v, kind.0, kind.1)?;
-                self.check_settable(call, v)?;
-                undo[k] = (self.by_vr.position(*vr).unwrap_or(0), (v.get)(&self.model));
+        let mut slots = [None; IN_PLACE_SET];
+        for (slot, vr) in slots.iter_mut().zip(vrs) {
+            *slot = self.by_vr.slot(*vr).filter(|s| s.settable_input);
+            slot.as_ref()?;
+        }
+        let wanted = Class::wanted(kind);
+        let mut undo = [Value::Real(0.0); IN_PLACE_SET];
+        for (k, (slot, x)) in slots.iter().flatten().zip(values).enumerate() {
+            let v = &M::variables()[slot.position as usize];
+            let result = if slot.class != wanted {
+                Err(self.wrong_type(call, v))
+            } else {
+                undo[k] = (slot.get)(&self.model);
                 v.set(&mut self.model, value(*x))
                     .map_err(|e| self.reject(call, &e))
-            });
+            };
             if let Err(status) = result {
-                for (i, old) in undo[..k].iter().rev() {
-                    let v = &M::variables()[*i];
+                for (slot, old) in slots[..k].iter().zip(&undo[..k]).rev() {
+                    let Some(slot) = slot else { continue };
+                    let v = &M::variables()[slot.position as usize];
                     let restored = v.set.map(|write| write(&mut self.model, *old));
                     debug_assert!(matches!(restored, Some(Ok(()))), "{} restored", v.name);
                 }
@@ -809,13 +814,13 @@ impl<M: FmuModel> Instance<M> {
     /// Why the step cannot be integrated, if a Real output is not finite (NaN or infinite).
     fn non_finite_output(&self) -> Option<String> {
         let variables = M::variables();
-        let bad = self.real_outputs.iter().find_map(|i| {
-            let v = &variables[*i as usize];
-            match (v.get)(&self.model) {
-                Value::Real(x) if !x.is_finite() => Some((v, x)),
+        let bad = self
+            .real_outputs
+            .iter()
+            .find_map(|(get, i)| match get(&self.model) {
+                Value::Real(x) if !x.is_finite() => Some((&variables[*i as usize], x)),
                 _ => None,
-            }
-        })?;
+            })?;
         let inputs: Vec<String> = variables
             .iter()
             .filter(|v| v.causality == Causality::Input)
