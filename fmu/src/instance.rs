@@ -132,8 +132,11 @@ pub struct Instance<M: FmuModel> {
     by_vr: VrIndex<M>,
     /// Getter and position in `M::variables()` of each Real output (checked finite before
     /// a step).
-    real_outputs: Vec<(fn(&M) -> Value, u32)>,
+    real_outputs: Vec<(Getter<M>, u32)>,
 }
+
+/// A variable's getter (`Variable::get`).
+type Getter<M> = fn(&M) -> Value;
 
 /// The value class of a variable, as fmi2Get/Set functions see it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -167,7 +170,7 @@ impl Class {
 /// through the variable's table entry (fmi2GetReal reads 26 values per step), and the
 /// position of the entry for everything else.
 struct Slot<M: 'static> {
-    get: fn(&M) -> Value,
+    get: Getter<M>,
     position: u32,
     class: Class,
     /// A settable input: an fmi2Set may write it in place (`set_inputs_in_place`).
