@@ -3,7 +3,8 @@
 //! to define the `#[no_mangle] extern "C"` symbols for one model type in a shared library.
 //! Each checks its pointers, converts C values and forwards to [`Instance`]; each runs
 //! inside `catch_unwind`, so a panic becomes `fmi2Fatal` with a logged message, never an
-//! abort. Nothing here allocates on the per-step path (fmi2SetReal/DoStep/GetReal).
+//! abort. Nothing here allocates on the per-step path (fmi2SetReal/DoStep/GetReal) unless the
+//! host switched `logCalls` on (each logged call then becomes a C string).
 //!
 //! `fmi2Component` is a `Box<Handle>`; `fmi2FMUstate` a `Box<StateHandle>`. Both start with
 //! a magic number that is checked (best effort against foreign pointers) and cleared on

@@ -21,6 +21,14 @@ flags=(-std=c11 -O2 -g -Wall -Wextra -Werror)
 gcc "${flags[@]}" -o "$work/host" tests/c/host.c -ldl -lm
 # The counting host defines malloc & co.; -rdynamic exports them to the dlopen'ed library.
 gcc "${flags[@]}" -DCOUNT_ALLOCATIONS -rdynamic -o "$work/host-count" tests/c/host.c -ldl -lm
+if [ "${1:-}" = "--bench" ]; then
+  # The floor FMU: the same FMI layer, same release profile, outputs = inputs. Built first:
+  # a release build of the workspace may repack target/fmu/RegenBlend.fmu too.
+  cargo build --release --quiet -p regenblend-fmu-floor
+  target/release/write-floor-fmu --out "$work/floor"
+  mkdir -p "$work/floor/binaries/linux64"
+  cp target/release/libregenblend_fmu_floor.so "$work/floor/binaries/linux64/Floor.so"
+fi
 unzip -q target/fmu/RegenBlend.fmu -d "$work/fmu"
 schedule=udds
 [ "${1:-}" = "--bench" ] && schedule=ftp
@@ -31,11 +39,6 @@ case "${1:-}" in
       "$work/host" "$work/fmu" "$work/demand.csv" ;;
   --bench)
     shift
-    # The floor FMU: the same FMI layer, same release profile, outputs = inputs.
-    cargo build --release --quiet -p regenblend-fmu-floor
-    target/release/write-floor-fmu --out "$work/floor"
-    mkdir -p "$work/floor/binaries/linux64"
-    cp target/release/libregenblend_fmu_floor.so "$work/floor/binaries/linux64/Floor.so"
     "$work/host-count" "$work/fmu" "$work/demand.csv" --bench --floor "$work/floor" "$@" ;;
   --count-allocations)
     shift
