@@ -344,19 +344,55 @@ impl CoSim {
 
     /// Advances time by `h` seconds with the inputs held, integrating SOC and energies.
     pub fn step(&mut self, h: f64) {
+        self.totals = self.totals_after(h);
+    }
+
+    /// As [`CoSim::step`], but refuses (changing nothing) a step whose totals would not
+    /// be finite, e.g. an absurd step size.
+    pub fn try_step(&mut self, h: f64) -> Result<(), String> {
+        let next = self.totals_after(h);
+        if next.all_finite() {
+            self.totals = next;
+            Ok(())
+        } else {
+            Err(format!("a step of {h} s overflows the integrated totals"))
+        }
+    }
+
+    /// The totals after `h` seconds with the inputs (and so the outputs) held.
+    fn totals_after(&self, h: f64) -> Totals {
         let o = &self.outputs;
-        let t = &mut self.totals;
+        let v = self.inputs.speed_m_s;
+        let mut t = self.totals;
         let q = self.params.ev.battery.charge_capacity_c;
         t.soc -= o.battery_current_a * h / q;
         t.battery_energy_j += o.battery_power_w * h;
         t.regenerated_energy_j += (-o.battery_power_w).max(0.0) * h;
-        t.friction_energy_j += o.friction_torque_wheel_nm * self.inputs.speed_m_s
-            / self.params.ev.vehicle.wheel_radius_m
-            * h;
-        t.unmet_drive_energy_j += o.unmet_drive_force_n * self.inputs.speed_m_s * h;
-        t.distance_m += self.inputs.speed_m_s * h;
+        t.friction_energy_j +=
+            o.friction_torque_wheel_nm * v / self.params.ev.vehicle.wheel_radius_m * h;
+        t.unmet_drive_energy_j += o.unmet_drive_force_n * v * h;
+        t.distance_m += v * h;
         t.axle_regen_energy_j += o.axle_regen_power_w * h;
         t.time_s += h;
+        t
+    }
+}
+
+impl Totals {
+    /// Whether every total is finite.
+    pub fn all_finite(&self) -> bool {
+        [
+            self.time_s,
+            self.soc,
+            self.battery_energy_j,
+            self.regenerated_energy_j,
+            self.friction_energy_j,
+            self.unmet_drive_energy_j,
+            self.distance_m,
+            self.axle_regen_energy_j,
+        ]
+        .iter()
+        .all(|x| x.is_finite())
     }
 }
 

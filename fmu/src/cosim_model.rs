@@ -112,25 +112,8 @@ impl FmuModel for CoSim {
 
     /// The layer has checked that every Real output is finite (the increments are).
     fn step(&mut self, h: f64) -> Result<(), String> {
-        let before = self.clone();
-        CoSim::step(self, h);
-        let t = self.totals();
-        let all = [
-            t.time_s,
-            t.soc,
-            t.battery_energy_j,
-            t.regenerated_energy_j,
-            t.friction_energy_j,
-            t.unmet_drive_energy_j,
-            t.distance_m,
-            t.axle_regen_energy_j,
-        ];
-        if all.iter().all(|x| x.is_finite()) {
-            Ok(())
-        } else {
-            *self = before;
-            Err(format!("a step of {h} s overflows the integrated totals"))
-        }
+        // Commits the new totals only when they are all finite: no copy of the model.
+        self.try_step(h)
     }
 
     fn time(&self) -> f64 {
