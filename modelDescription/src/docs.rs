@@ -3,27 +3,7 @@
 //! FMU's `documentation/index.html`.
 
 use crate::xml::{default_model, value_text};
-use crate::{guid, Causality, Initial, Type, Variability, VARIABLES};
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
+use crate::{guid, Causality, Initial, Type, VARIABLES};
 
 /// Rows of (name, vr, causality, variability, type/unit, start, allowed, description).
 fn rows() -> Vec<[String; 8]> {
@@ -56,8 +36,8 @@ fn rows() -> Vec<[String; 8]> {
             [
                 v.name.to_string(),
                 v.vr.to_string(),
-                causality(v.causality).into(),
-                variability(v.variability).into(),
+                v.causality.name().into(),
+                v.variability.name().into(),
                 ty,
                 start,
                 if v.causality == Causality::Output {

@@ -84,6 +84,32 @@ pub enum Variability {
     Continuous,
 }
 
+impl Causality {
+    /// The attribute value of modelDescription.xml.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+}
+
+impl Variability {
+    /// The attribute value of modelDescription.xml.
+    pub fn name(self) -> &'static str {
+        match self {
+            Variability::Constant => "constant",
+            Variability::Fixed => "fixed",
+            Variability::Tunable => "tunable",
+            Variability::Discrete => "discrete",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
 /// FMI 2.0 `initial` (§2.2.7). `None` in a [`Variable`] means the attribute is absent
 /// (required for the independent variable).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -4,10 +4,7 @@
 //! host name, so the same interface always gives the same bytes and the same GUID.
 
 use crate::units::UNITS;
-use crate::{
-    Causality, Initial, Type, Value, Variability, LOG_CATEGORIES, MODEL_IDENTIFIER, TYPES,
-    VARIABLES,
-};
+use crate::{Causality, Initial, Type, Value, LOG_CATEGORIES, MODEL_IDENTIFIER, TYPES, VARIABLES};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 use regenblend::cosim::{CoSim, CoSimParams};
@@ -36,26 +33,6 @@ pub fn guid_of(text: &str) -> String {
         &x[16..20],
         &x[20..32]
     )
-}
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-        Causality::Independent => "independent",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
 }
 
 fn initial(i: Initial) -> &'static str {
@@ -216,8 +193,8 @@ pub fn document(guid: &str) -> String {
             ("name", v.name.to_string()),
             ("valueReference", vr),
             ("description", v.description.to_string()),
-            ("causality", causality(v.causality).to_string()),
-            ("variability", variability(v.variability).to_string()),
+            ("causality", v.causality.name().to_string()),
+            ("variability", v.variability.name().to_string()),
         ];
         if let Some(i) = v.initial {
             attrs.push(("initial", initial(i).to_string()));
