@@ -78,6 +78,11 @@ fn main() {
     let target = std::env::var_os("CARGO_TARGET_DIR")
         .map(PathBuf::from)
         .unwrap_or_else(|| root.join("target"));
+    // A deleted or altered archive is packed again on the next release build.
+    println!(
+        "cargo:rerun-if-changed={}",
+        target.join("fmu").join("RegenBlend.fmu").display()
+    );
     let nested_target = target.join("fmu-build");
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
 

@@ -444,15 +444,33 @@ impl CoSim {
                 problems.join("; ")
             ));
         }
-        let rebuild = saved.params != self.params;
-        self.params = saved.params;
-        self.inputs = saved.inputs;
-        self.totals = saved.totals;
-        if rebuild {
-            self.prepare()?;
-        } else {
-            self.evaluate();
+        let i = &saved.inputs;
+        for (name, v) in [
+            ("speed", i.speed_m_s),
+            ("brake_demand", i.brake_demand_n),
+            ("drive_demand", i.drive_demand_n),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(format!(
+                    "state holds input {name} = {v}: must be finite and >= 0"
+                ));
+            }
         }
+        if !saved.totals.all_finite() {
+            return Err("state holds non-finite totals".into());
+        }
+        // Build into a copy and commit only on success, so a failure changes nothing.
+        let mut next = self.clone();
+        let rebuild = saved.params != self.params;
+        next.params = saved.params;
+        next.inputs = saved.inputs;
+        next.totals = saved.totals;
+        if rebuild {
+            next.prepare()?;
+        } else {
+            next.evaluate();
+        }
+        *self = next;
         Ok(())
     }
 }

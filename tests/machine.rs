@@ -5,8 +5,8 @@
 //! reproduced exactly. Tolerances are derived in the comment next to each one.
 
 use regenblend::machine::{
-    boundaries_at, boundary_curves, classify, max_speed, min_loss, speed_is_feasible, torque_range,
-    LossMap, Machine, OperatingPoint, Region, SpeedBoundaries,
+    boundaries_at, boundary_curves, classify, max_speed, min_loss, min_loss_near,
+    speed_is_feasible, torque_range, LossMap, Machine, OperatingPoint, Region, SpeedBoundaries,
 };
 use regenblend::params::{self, Params};
 use std::path::Path;
@@ -795,5 +795,52 @@ fn table_i_parameter_file_equals_the_defaults() {
         Params::default(),
         "{} differs from Table I",
         path.display()
+    );
+}
+
+#[test]
+fn warm_started_p7_matches_the_global_solve() {
+    // The loss map and the exact-mode searches start P7 from a nearby solution's i_dm
+    // (`min_loss_near`). From any guess within a few amperes of the optimum it must reach
+    // the global solve's loss, including near the capability boundary where the feasible
+    // i_dm set is narrow; guesses far off (±60 A) must still never give a worse point.
+    let m = table_i_machine();
+    let w_max = max_speed(&m);
+    let seed = 0x5EED_0007;
+    let mut rng = SplitMix64(seed);
+    let (mut near_boundary, mut compared) = (0, 0);
+    for k in 0..3000 {
+        let (t, w) = if k % 3 == 0 {
+            // Within 1 N·m of a capability limit.
+            let w = rng.uniform(1.0, 0.999 * w_max);
+            let (lo, hi) = torque_range(&m, w).unwrap();
+            let edge = if rng.uniform(0.0, 1.0) < 0.5 { lo } else { hi };
+            near_boundary += 1;
+            ((edge + rng.uniform(-1.0, 1.0)).clamp(lo, hi), w)
+        } else {
+            random_capable_point(&m, &mut rng, w_max)
+        };
+        let Some(global) = min_loss(&m, t, w) else {
+            continue;
+        };
+        for spread in [3.0, 60.0] {
+            let guess = global.i_dm + rng.uniform(-spread, spread);
+            let near = min_loss_near(&m, t, w, guess)
+                .unwrap_or_else(|| panic!("seed {seed:#x}: T {t} ω {w} guess {guess}: no point"));
+            assert!(
+                near.within_limits(&m, 1e-9),
+                "seed {seed:#x}: T {t} ω {w}: limits"
+            );
+            let (a, b) = (near.total_loss_w(), global.total_loss_w());
+            assert!(
+                a <= b + 1e-6 * b.max(1.0),
+                "seed {seed:#x}: T {t} ω {w} guess {guess}: warm loss {a} W > global {b} W"
+            );
+            compared += 1;
+        }
+    }
+    assert!(
+        compared > 5000 && near_boundary > 900,
+        "{compared} {near_boundary}"
     );
 }

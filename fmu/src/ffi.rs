@@ -48,7 +48,9 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
     }
 }
 
-/// The instance behind `c`, if it is one of ours.
+/// The instance behind `c`, if it is one of ours. The magic check is a best-effort guard
+/// against handles of the wrong kind (an FMU state, a host buffer): it cannot make a freed
+/// or unmapped pointer safe, which the FMI contract excludes.
 ///
 /// # Safety
 /// `c` is NULL or a pointer returned by [`instantiate`] (fmi2Instantiate) and not yet freed.
@@ -300,7 +302,8 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     }
     h.magic = 0;
     // SAFETY: `c` came from Box::into_raw in fmi2Instantiate and is freed exactly once
-    // (the magic is cleared first, so a second free is refused while memory is mapped).
+    // (the magic is cleared first. That makes a stale handle likely to be refused, but only
+    // best effort: reading freed or foreign memory is undefined behaviour, outside the contract).
     let boxed = unsafe { Box::from_raw(c as *mut Handle<M>) };
     let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
 }

@@ -675,6 +675,9 @@ impl<M: FmuModel> Instance<M> {
         }
         let mut trial = self.model.clone();
         let (mut fixed, mut any) = (false, false);
+        // Parameters set by this call, checked together once all are applied, so that a
+        // consistent set is accepted whatever the order of its values.
+        let mut parameters_set: Vec<String> = Vec::new();
         for (vr, value) in vrs.iter().zip(values.iter().map(|x| value(*x))) {
             let v = match self.lookup(call, *vr) {
                 Ok(v) => v,
@@ -691,10 +694,14 @@ impl<M: FmuModel> Instance<M> {
             }
             any = true;
             if v.causality == Causality::Parameter {
-                if let Err(e) = trial.check_parameters() {
-                    return self.reject(call, &format!("{} = {value} rejected: {e}", v.name));
-                }
+                parameters_set.push(format!("{} = {value}", v.name));
                 fixed |= v.variability != Variability::Tunable;
+            }
+        }
+        if !parameters_set.is_empty() {
+            if let Err(e) = trial.check_parameters() {
+                let set = parameters_set.join(", ");
+                return self.reject(call, &format!("{set} rejected: {e}"));
             }
         }
         if any {

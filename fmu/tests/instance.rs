@@ -178,3 +178,39 @@ fn rejected_sets_are_undone_with_repeated_references_and_parameters() {
     assert_eq!(i.set_integer(&[tunable.vr, SPEED], &[1, 5]), Status::Error);
     assert_eq!(i.model().save_state(), before);
 }
+
+#[test]
+fn a_consistent_parameter_set_is_accepted_in_any_order() {
+    // v_min must stay below v_max (defaults 5 and 40 m/s): moving both above 40 is valid
+    // as a whole, though the first value alone would not be.
+    let vr = |name: &str| {
+        model_description::VARIABLES
+            .iter()
+            .find(|v| v.name == name)
+            .unwrap()
+            .vr
+    };
+    let (lo, hi) = (vr("axle.min_regen_speed"), vr("axle.max_regen_speed"));
+    for order in [[lo, hi], [hi, lo]] {
+        let (mut i, log) = instance();
+        let values = if order[0] == lo {
+            [45.0, 50.0]
+        } else {
+            [50.0, 45.0]
+        };
+        assert_eq!(
+            i.set_real(&order, &values),
+            Status::OK,
+            "{:?}",
+            log.borrow()
+        );
+    }
+    // An inconsistent set is still refused, naming what was set.
+    let (mut i, log) = instance();
+    assert_eq!(i.set_real(&[lo, hi], &[45.0, 42.0]), Status::Error);
+    let last = log.borrow().last().unwrap().1.clone();
+    assert!(
+        last.contains("axle.min_regen_speed = 45") && last.contains("axle.max_regen_speed = 42"),
+        "{last}"
+    );
+}

@@ -873,7 +873,7 @@ pub static VARIABLES: &[Variable<CoSim>] = &[
         "kg",
         Range::Positive,
         "ev.vehicle.mass_kg",
-        "m_v, vehicle mass (eq 10, Table I)",
+        "m_v, vehicle mass (eq 10, Table I); eq 10 runs outside the FMU (its demands are inputs), so the FMU itself does not use it",
         ev.vehicle.mass_kg
     ),
     parameter!(
@@ -955,7 +955,7 @@ pub static VARIABLES: &[Variable<CoSim>] = &[
         "m/s2",
         Range::Positive,
         "ev.options.gravity_m_s2",
-        "g, acceleration of gravity (eq 10)",
+        "g, acceleration of gravity (eq 10); like eq 10 itself, not used inside the FMU (the rear-axle model has axle.gravity)",
         ev.options.gravity_m_s2
     ),
     enum_parameter!(
@@ -1150,7 +1150,7 @@ pub static VARIABLES: &[Variable<CoSim>] = &[
         "m/s2",
         Range::Positive,
         "axle.gravity_m_s2",
-        "g in the rear-axle model",
+        "g in the rear-axle model (eqs 6-13; the rear-axle mode converts forces with axle.mass and this g)",
         axle.gravity_m_s2
     ),
 ];

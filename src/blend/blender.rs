@@ -437,6 +437,9 @@ impl Blender {
         let mut unmet = 0.0;
         let extrapolating = self.settings.motoring_limit == MotoringLimit::Extrapolate;
         let t_e = if beyond_max_speed {
+            // Nothing is feasible: the machine idles, friction takes any braking and any
+            // drive demand goes unmet (and is reported so).
+            unmet = net_force.max(0.0);
             0.0
         } else if t_req >= 0.0 {
             match self.settings.motoring_limit {

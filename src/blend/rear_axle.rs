@@ -89,6 +89,10 @@ pub fn blend_rear_axle(
     brake_demand_n: f64,
     drive_demand_n: f64,
 ) -> RearAxleResult {
+    // Demands given together are netted first (as `Blender::blend` does): the axle
+    // optimiser sees only the braking that remains.
+    let net = drive_demand_n - brake_demand_n;
+    let (brake_demand_n, drive_demand_n) = (net.min(0.0).abs(), net.max(0.0));
     let m = p.mass_kg;
     let a_d = brake_demand_n / m;
     let (friction_share_decel, bound) = match mode {

@@ -84,11 +84,13 @@ impl fmt::Display for LossMapError {
 
 impl std::error::Error for LossMapError {}
 
-/// Most speed rows of a boundary table (each costs a P1–P6 solve in exact mode).
-pub const MAX_BOUNDARY_ROWS: usize = 100_000;
+/// Most speed rows of a boundary table: each costs a P1–P6 solve (≈ 0.3 ms) in exact mode,
+/// so this bounds a boundary-table build to a few seconds.
+pub const MAX_BOUNDARY_ROWS: usize = 10_000;
 
-/// Upper limit on grid nodes (about 1 GB of table at 3 × f64 per node would be absurd).
-pub const MAX_NODES: usize = 20_000_000;
+/// Most loss-map nodes: 24 bytes and ≈ 0.6 µs each, so this bounds a build to about
+/// 120 MB and 3 s (the default grid has 34 465 nodes).
+pub const MAX_NODES: usize = 5_000_000;
 
 /// The minimum-loss map on a regular (T, ω) grid.
 #[derive(Debug, Clone, PartialEq)]

@@ -23,10 +23,9 @@ def cli_has(subcommand, flag):
     return out.returncode == 0 and flag in out.stdout
 
 
-needs_cli = pytest.mark.skipif(
-    not (cli_has("demand", "--csv") and cli_has("study", "--json")),
-    reason="target/release/regenblend lacks `demand --csv` or `study --json` (the lead's CLI)",
-)
+def test_the_cli_has_what_this_suite_needs():
+    # scripts/test.sh builds the CLI before this suite: a missing command is a failure.
+    assert cli_has("demand", "--csv") and cli_has("study", "--json"), f"{CLI} is missing or stale"
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +63,6 @@ def run_fmu(make_instance, md, vr, rows, item):
     return energy / 3600.0 / (distance / MILE_M)
 
 
-@needs_cli
 @pytest.mark.parametrize("schedule", SCHEDULES)
 def test_fmu_wh_per_mile_matches_the_rust_study(make_instance, md, vr, study, schedule, tmp_path):
     rows = demand(schedule, tmp_path)
