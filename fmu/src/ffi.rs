@@ -823,6 +823,28 @@ pub unsafe fn cancel_step<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     }
 }
 
+/// A status query this FMU has no value for (no asynchronous steps): checks the handle
+/// and the output pointer, then reports the kind as unavailable.
+///
+/// # Safety
+/// `c` from fmi2Instantiate; `value` writable or NULL.
+unsafe fn unavailable_status<M: FmuModel, T>(
+    c: fmi2Component,
+    call: Call,
+    s: fmi2StatusKind,
+    value: *mut T,
+) -> fmi2Status {
+    // SAFETY: FMI calling contract.
+    unsafe {
+        with::<M>(c, call, |i| {
+            if value.is_null() {
+                return i.null_argument(call, "value", 1);
+            }
+            i.status_unavailable(call, s)
+        })
+    }
+}
+
 /// # Safety
 /// `c` from fmi2Instantiate; `value` writable.
 pub unsafe fn get_status<M: FmuModel>(
@@ -830,15 +852,8 @@ pub unsafe fn get_status<M: FmuModel>(
     s: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
-    unsafe {
-        with::<M>(c, Call::GetStatus, |i| {
-            if value.is_null() {
-                return i.null_argument(Call::GetStatus, "value", 1);
-            }
-            i.status_unavailable(Call::GetStatus, s)
-        })
-    }
+    // SAFETY: forwarded contract.
+    unsafe { unavailable_status::<M, _>(c, Call::GetStatus, s, value) }
 }
 
 /// # Safety
@@ -875,15 +890,8 @@ pub unsafe fn get_integer_status<M: FmuModel>(
     s: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
-    unsafe {
-        with::<M>(c, Call::GetIntegerStatus, |i| {
-            if value.is_null() {
-                return i.null_argument(Call::GetIntegerStatus, "value", 1);
-            }
-            i.status_unavailable(Call::GetIntegerStatus, s)
-        })
-    }
+    // SAFETY: forwarded contract.
+    unsafe { unavailable_status::<M, _>(c, Call::GetIntegerStatus, s, value) }
 }
 
 /// # Safety
@@ -920,15 +928,8 @@ pub unsafe fn get_string_status<M: FmuModel>(
     s: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
-    unsafe {
-        with::<M>(c, Call::GetStringStatus, |i| {
-            if value.is_null() {
-                return i.null_argument(Call::GetStringStatus, "value", 1);
-            }
-            i.status_unavailable(Call::GetStringStatus, s)
-        })
-    }
+    // SAFETY: forwarded contract.
+    unsafe { unavailable_status::<M, _>(c, Call::GetStringStatus, s, value) }
 }
 
 /// Defines the 34 `#[no_mangle] extern "C"` FMI 2.0 Co-Simulation functions for the model
