@@ -211,7 +211,7 @@ fn refine(line: &Line, a: Sample, b: Sample, seed: Sample, tol: f64) -> Sample {
 }
 
 /// Bracket half-width of the warm-started solve, A.
-const WARM_BRACKET_A: f64 = 2.0;
+const WARM_BRACKET_A: f64 = 0.25;
 /// Tolerance on i_dm of the warm-started solve, A: the reference solve's, so that both
 /// agree to rounding (a coarser one saved no time: Brent's parabolic steps converge fast).
 const WARM_TOL_A: f64 = CURRENT_TOL_A;
