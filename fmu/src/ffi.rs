@@ -366,6 +366,59 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
     unsafe { with::<M>(c, Call::Reset, |i| i.reset()) }
 }
 
+/// An fmi2Get* call: checks both arrays (NULL with `nvr > 0` is an error naming the
+/// argument), then hands them to `f`.
+///
+/// # Safety
+/// `c` from fmi2Instantiate; `vr` and `value` hold `nvr` elements.
+unsafe fn values_out<M: FmuModel, T>(
+    c: fmi2Component,
+    call: Call,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    f: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &mut [T]) -> Status,
+) -> fmi2Status {
+    // SAFETY: FMI calling contract.
+    unsafe {
+        with::<M>(c, call, |i| {
+            let Some(vrs) = slice(vr, nvr) else {
+                return i.null_argument(call, "vr[]", nvr);
+            };
+            let Some(out) = slice_mut(value, nvr) else {
+                return i.null_argument(call, "value[]", nvr);
+            };
+            f(i, vrs, out)
+        })
+    }
+}
+
+/// An fmi2Set* call: as [`values_out`] for input arrays.
+///
+/// # Safety
+/// `c` from fmi2Instantiate; `vr` and `value` hold `nvr` elements.
+unsafe fn values_in<M: FmuModel, T>(
+    c: fmi2Component,
+    call: Call,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    f: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &[T]) -> Status,
+) -> fmi2Status {
+    // SAFETY: FMI calling contract.
+    unsafe {
+        with::<M>(c, call, |i| {
+            let Some(vrs) = slice(vr, nvr) else {
+                return i.null_argument(call, "vr[]", nvr);
+            };
+            let Some(values) = slice(value, nvr) else {
+                return i.null_argument(call, "value[]", nvr);
+            };
+            f(i, vrs, values)
+        })
+    }
+}
+
 /// # Safety
 /// `c` from fmi2Instantiate; `vr` and `value` hold `nvr` elements.
 pub unsafe fn get_real<M: FmuModel>(
@@ -374,15 +427,9 @@ pub unsafe fn get_real<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::GetReal, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::GetReal, "vr[]", nvr);
-            };
-            let Some(out) = slice_mut(value, nvr) else {
-                return i.null_argument(Call::GetReal, "value[]", nvr);
-            };
+        values_out::<M, _>(c, Call::GetReal, vr, nvr, value, |i, vrs, out| {
             i.get_real(vrs, out)
         })
     }
@@ -396,15 +443,9 @@ pub unsafe fn get_integer<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::GetInteger, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::GetInteger, "vr[]", nvr);
-            };
-            let Some(out) = slice_mut(value, nvr) else {
-                return i.null_argument(Call::GetInteger, "value[]", nvr);
-            };
+        values_out::<M, _>(c, Call::GetInteger, vr, nvr, value, |i, vrs, out| {
             i.get_integer(vrs, out)
         })
     }
@@ -418,15 +459,9 @@ pub unsafe fn get_boolean<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::GetBoolean, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::GetBoolean, "vr[]", nvr);
-            };
-            let Some(out) = slice_mut(value, nvr) else {
-                return i.null_argument(Call::GetBoolean, "value[]", nvr);
-            };
+        values_out::<M, _>(c, Call::GetBoolean, vr, nvr, value, |i, vrs, out| {
             i.get_boolean(vrs, out)
         })
     }
@@ -440,15 +475,9 @@ pub unsafe fn get_string<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::GetString, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::GetString, "vr[]", nvr);
-            };
-            if slice_mut(value, nvr).is_none() {
-                return i.null_argument(Call::GetString, "value[]", nvr);
-            }
+        values_out::<M, _>(c, Call::GetString, vr, nvr, value, |i, vrs, _| {
             i.get_string(vrs)
         })
     }
@@ -462,15 +491,9 @@ pub unsafe fn set_real<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::SetReal, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::SetReal, "vr[]", nvr);
-            };
-            let Some(values) = slice(value, nvr) else {
-                return i.null_argument(Call::SetReal, "value[]", nvr);
-            };
+        values_in::<M, _>(c, Call::SetReal, vr, nvr, value, |i, vrs, values| {
             i.set_real(vrs, values)
         })
     }
@@ -484,15 +507,9 @@ pub unsafe fn set_integer<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::SetInteger, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::SetInteger, "vr[]", nvr);
-            };
-            let Some(values) = slice(value, nvr) else {
-                return i.null_argument(Call::SetInteger, "value[]", nvr);
-            };
+        values_in::<M, _>(c, Call::SetInteger, vr, nvr, value, |i, vrs, values| {
             i.set_integer(vrs, values)
         })
     }
@@ -506,15 +523,9 @@ pub unsafe fn set_boolean<M: FmuModel>(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::SetBoolean, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::SetBoolean, "vr[]", nvr);
-            };
-            let Some(values) = slice(value, nvr) else {
-                return i.null_argument(Call::SetBoolean, "value[]", nvr);
-            };
+        values_in::<M, _>(c, Call::SetBoolean, vr, nvr, value, |i, vrs, values| {
             i.set_boolean(vrs, values)
         })
     }
@@ -528,15 +539,9 @@ pub unsafe fn set_string<M: FmuModel>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    // SAFETY: FMI calling contract.
+    // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, Call::SetString, |i| {
-            let Some(vrs) = slice(vr, nvr) else {
-                return i.null_argument(Call::SetString, "vr[]", nvr);
-            };
-            if slice(value, nvr).is_none() {
-                return i.null_argument(Call::SetString, "value[]", nvr);
-            }
+        values_in::<M, _>(c, Call::SetString, vr, nvr, value, |i, vrs, _| {
             i.set_string(vrs)
         })
     }

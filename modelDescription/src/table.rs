@@ -236,6 +236,14 @@ pub static LOG_CATEGORIES: [(&str, &str); 5] = [
 // Exhaustive conversions between the model's enums and FMI enumeration values (position
 // in the item list + 1). A new variant fails to compile here until it gets an item.
 
+/// The variant of `all` whose FMI value (by `to`) is `v`, or an error naming `what`.
+fn decode<T: Copy>(all: &[T], to: fn(T) -> i32, v: i32, what: &str) -> Result<T, String> {
+    all.iter()
+        .copied()
+        .find(|&x| to(x) == v)
+        .ok_or_else(|| format!("no {what} {v}"))
+}
+
 pub fn strategy_value(s: Strategy) -> i32 {
     match s {
         Strategy::FrictionOnly => 1,
@@ -247,10 +255,7 @@ pub fn strategy_value(s: Strategy) -> i32 {
 }
 
 pub fn strategy_from(v: i32) -> Result<Strategy, String> {
-    Strategy::ALL
-        .into_iter()
-        .find(|s| strategy_value(*s) == v)
-        .ok_or_else(|| format!("no strategy {v}"))
+    decode(&Strategy::ALL, strategy_value, v, "strategy")
 }
 
 pub fn strategy_iv_reading_value(r: StrategyIvReading) -> i32 {
@@ -261,10 +266,12 @@ pub fn strategy_iv_reading_value(r: StrategyIvReading) -> i32 {
 }
 
 pub fn strategy_iv_reading_from(v: i32) -> Result<StrategyIvReading, String> {
-    [StrategyIvReading::RegionOnly, StrategyIvReading::BelowP6]
-        .into_iter()
-        .find(|r| strategy_iv_reading_value(*r) == v)
-        .ok_or_else(|| format!("no strategy IV reading {v}"))
+    decode(
+        &[StrategyIvReading::RegionOnly, StrategyIvReading::BelowP6],
+        strategy_iv_reading_value,
+        v,
+        "strategy IV reading",
+    )
 }
 
 pub fn loss_model_value(m: LossModel) -> i32 {
@@ -275,10 +282,12 @@ pub fn loss_model_value(m: LossModel) -> i32 {
 }
 
 pub fn loss_model_from(v: i32) -> Result<LossModel, String> {
-    [LossModel::Exact, LossModel::Table]
-        .into_iter()
-        .find(|m| loss_model_value(*m) == v)
-        .ok_or_else(|| format!("no loss model {v}"))
+    decode(
+        &[LossModel::Exact, LossModel::Table],
+        loss_model_value,
+        v,
+        "loss model",
+    )
 }
 
 pub fn motoring_limit_value(m: MotoringLimit) -> i32 {
@@ -289,10 +298,12 @@ pub fn motoring_limit_value(m: MotoringLimit) -> i32 {
 }
 
 pub fn motoring_limit_from(v: i32) -> Result<MotoringLimit, String> {
-    [MotoringLimit::Saturate, MotoringLimit::Extrapolate]
-        .into_iter()
-        .find(|m| motoring_limit_value(*m) == v)
-        .ok_or_else(|| format!("no motoring limit {v}"))
+    decode(
+        &[MotoringLimit::Saturate, MotoringLimit::Extrapolate],
+        motoring_limit_value,
+        v,
+        "motoring limit",
+    )
 }
 
 pub fn gear_loss_value(g: GearLossWhenBraking) -> i32 {
@@ -303,10 +314,12 @@ pub fn gear_loss_value(g: GearLossWhenBraking) -> i32 {
 }
 
 pub fn gear_loss_from(v: i32) -> Result<GearLossWhenBraking, String> {
-    [GearLossWhenBraking::Divide, GearLossWhenBraking::Multiply]
-        .into_iter()
-        .find(|g| gear_loss_value(*g) == v)
-        .ok_or_else(|| format!("no gear-loss option {v}"))
+    decode(
+        &[GearLossWhenBraking::Divide, GearLossWhenBraking::Multiply],
+        gear_loss_value,
+        v,
+        "gear-loss option",
+    )
 }
 
 pub fn region_value(r: Region) -> i32 {
@@ -327,10 +340,12 @@ pub fn braked_axle_value(b: BrakedAxle) -> i32 {
 }
 
 pub fn braked_axle_from(v: i32) -> Result<BrakedAxle, String> {
-    [BrakedAxle::AllWheels, BrakedAxle::RearAxle]
-        .into_iter()
-        .find(|b| braked_axle_value(*b) == v)
-        .ok_or_else(|| format!("no braked-axle option {v}"))
+    decode(
+        &[BrakedAxle::AllWheels, BrakedAxle::RearAxle],
+        braked_axle_value,
+        v,
+        "braked-axle option",
+    )
 }
 
 pub fn friction_mode_value(f: FrictionMode) -> i32 {
@@ -341,10 +356,12 @@ pub fn friction_mode_value(f: FrictionMode) -> i32 {
 }
 
 pub fn friction_mode_from(v: i32) -> Result<FrictionMode, String> {
-    [FrictionMode::BlendedByWire, FrictionMode::FixedShare]
-        .into_iter()
-        .find(|f| friction_mode_value(*f) == v)
-        .ok_or_else(|| format!("no friction mode {v}"))
+    decode(
+        &[FrictionMode::BlendedByWire, FrictionMode::FixedShare],
+        friction_mode_value,
+        v,
+        "friction mode",
+    )
 }
 
 pub fn regen_limit_value(r: RegenLimit) -> i32 {
