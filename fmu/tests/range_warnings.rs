@@ -54,4 +54,51 @@ fn a_restored_state_beyond_the_range_warns_at_the_restore_and_not_after<S: Stand
     }
 }
 
-for_both_standards!(a_restored_state_beyond_the_range_warns_at_the_restore_and_not_after);
+/// A step refused (Discard: a step of 1e308 s, whose distance would not be finite) at inputs
+/// beyond the range still says so in that call, beside the refusal, and leaves nothing
+/// queued: a later restore of a state within the range returns OK (before, that restore
+/// reported the refused step's warning; found by the call fuzzer, seed 0xf120260007).
+fn a_refused_step_beyond_the_range_warns_in_that_call<S: Standard>() {
+    let resources = Resources::default_params(&format!("discard-warning-{}", S::PREFIX));
+    let log = Log::new();
+    let c = S::instantiate("discard", &resources, &log, Interface::CoSimulation);
+    let speed = [vr("speed")];
+    // SAFETY: a live instance, freed at the end; the FMU state is freed before it.
+    unsafe {
+        S::initialize(c, 0.0);
+        let mut saved: Handle = std::ptr::null_mut();
+        assert_eq!(S::get_fmu_state(c, &mut saved), Status::OK);
+        log.clear();
+        assert_eq!(S::set_reals(c, &speed, &[100.0]), Status::OK);
+        assert_eq!(S::do_step(c, 0.0, 1e308).0, Status::Discard);
+        let said: Vec<(i32, String)> = log
+            .all()
+            .into_iter()
+            .map(|e| (e.status, e.message))
+            .collect();
+        log.clear();
+        assert_eq!(said.len(), 2, "{said:?}");
+        assert!(
+            said[0].0 == Status::Warning as i32
+                && said[0].1.contains("(machine.range = overspeed)"),
+            "{said:?}"
+        );
+        assert!(
+            said[1].0 == Status::Discard as i32 && said[1].1.contains("distance"),
+            "{said:?}"
+        );
+        assert_eq!(S::set_fmu_state(c, saved), Status::OK);
+        assert!(
+            log.all().iter().all(|e| e.status != Status::Warning as i32),
+            "{:?}",
+            log.all()
+        );
+        assert_eq!(S::free_fmu_state(c, &mut saved), Status::OK);
+        S::free_instance(c);
+    }
+}
+
+for_both_standards!(
+    a_restored_state_beyond_the_range_warns_at_the_restore_and_not_after,
+    a_refused_step_beyond_the_range_warns_in_that_call,
+);

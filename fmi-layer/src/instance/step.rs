@@ -124,6 +124,9 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
                 // §2.2.3: Discard leaves "the same state as before the call").
                 self.model.set_time(now);
                 self.state = S::after_discarded_step(self.state);
+                // The evaluation at the step's inputs still said where they leave the range:
+                // said by this call, which returns the worse status, not left for a later one.
+                self.warnings(call);
                 self.log(Status::Discard, &format!("{}: {e}", S::name(call)));
                 Status::Discard
             }
@@ -162,7 +165,7 @@ mod time_tests {
         assert_eq!(time_tolerance(t, t + 1.0, 1.0), 8.0 * ulp(t + 1.0));
         assert!(
             (time_tolerance(t, t, 1.0) - 1.9e-6).abs() < 0.01e-6,
-            "the README's 1.9e-6 s"
+            "docs/fmi.md's 1.9e-6 s"
         );
         // Never half a step: tiny steps are checked to their own scale.
         assert_eq!(time_tolerance(1.0, 1.0, 1e-15), 0.5e-15);
