@@ -1,4 +1,4 @@
-//! Benchmarks for the machine model and the drive-schedule study (issues 2 and 3).
+//! Benchmarks for the machine model and the drive-schedule study.
 //! Run with `cargo bench --bench machine`. Single thread; medians and spread of repeats.
 
 use regenblend::blend::{BlendSettings, Blender, LossModel, Strategy, StrategyIvReading};
@@ -182,7 +182,7 @@ fn per_step(p: &Params) {
     }
 }
 
-/// Loss-map resolution against cost and accuracy (issue 7): build time, memory, |Δi_bus|
+/// Loss-map resolution against cost and accuracy: build time, memory, |Δi_bus|
 /// against exact P7 on a dense check grid that never coincides with the nodes, and the
 /// change in UDDS Wh/mile against the exact loss model.
 fn resolution_tradeoff(p: &Params) {

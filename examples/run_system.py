@@ -12,8 +12,8 @@ made of), and the open loop on the same trace resampled every 0.01 s (the conver
 both loops tend to as their steps shrink). It also runs the default SSD through FMPy's own `fmpy.ssp.simulate_ssp`
 (Jacobi: torques a step late) with driver.latency_steps = 0 and 1.
 
-Writes OUT/system.csv, OUT/system.md (the README table) and, per schedule at the plot
-step, OUT/system_<schedule>.png: trace and speed error, torque split, battery current.
+Writes OUT/system.csv, OUT/system.md (the table of docs/closed-loop.md) and, per schedule
+at the plot step, OUT/system_<schedule>.png: trace and speed error, torque split, battery current.
 
     .venv/bin/python examples/run_system.py --ssp target/fmu/RegenBlendVehicle.ssp \\
         --cli target/release/regenblend --out out

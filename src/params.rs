@@ -166,7 +166,7 @@ crate::items! {
         /// rolling term (a standing torque at ω = 0) plus, at the sample that starts a launch or
         /// ends a stop, the inertia the difference scheme gives there. The machine then
         /// carries torque at ω = 0 and its copper loss i²R is drawn from the battery. Default:
-        /// what the paper writes, and it fits the paper's strategy gaps better (README).
+        /// what the paper writes, and it fits the paper's strategy gaps better (docs/modelling.md).
         #[default]
         AsWritten = "as_written",
             "eq (10) as written: the rolling force, held by the machine at zero speed",

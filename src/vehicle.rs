@@ -93,7 +93,7 @@ pub struct WheelDemand {
 ///   inertia δ_m m_v dv/dt the difference scheme gives there (dv/dt ≠ 0 at v = 0). Both
 ///   put torque on the machine at ω = 0 (eq 11): no mechanical power (T ω = 0) and no
 ///   friction-brake power (F v = 0), but the machine's copper loss i²R is drawn from the
-///   battery, so the energy totals do change (README, "Drive-schedule study").
+///   battery, so the energy totals do change (docs/results.md, "Drive-schedule study").
 /// - `ZeroAtRest`: no demand at rest.
 pub fn wheel_demand(
     v: &VehicleParams,

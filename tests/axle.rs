@@ -231,7 +231,7 @@ fn time_step_has_converged() {
             "η = {tol}: E(dt) = {e:.2} J, E(dt/2) = {half:.2} J, change {:.4} %",
             100.0 * rel
         );
-        // The README's "halving dt changes it by < 0.02 %".
+        // docs/results.md's "halving dt changes it by < 0.02 %".
         assert!(rel < 2e-4, "{rel}");
     }
 }

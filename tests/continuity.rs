@@ -9,7 +9,7 @@
 //!   prints the largest ratio it saw.
 //! - A search that stops anywhere within its tolerance breaks this by orders of
 //!   magnitude: the optimal strategy over the table once moved the copper loss by a
-//!   millionth of itself for one ulp of speed (issue 13.5), ten orders above the ulp bound.
+//!   millionth of itself for one ulp of speed, ten orders above the ulp bound.
 //! - Exact mode solves P7 and the capability limits numerically per call, so it is
 //!   continuous only up to those solvers' tolerances (P7's i_dm to 1e-5 A, which splits
 //!   copper and iron losses; the capability limit to 1e-6 N·m, which sets the saturated

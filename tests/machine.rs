@@ -1,4 +1,4 @@
-//! Integration tests of the IPM machine model (issue 2; seed 000 §II, eqs 1–9, P1–P7).
+//! Integration tests of the IPM machine model (seed 000 §II, eqs 1–9, P1–P7).
 //!
 //! Every test draws its random points from a fixed-seed SplitMix64 generator written here,
 //! and every assertion message names the seed and the point, so a failure can be
@@ -782,11 +782,11 @@ fn parameters_round_trip_through_toml_and_json() {
 
 #[test]
 fn table_i_parameter_file_equals_the_defaults() {
-    // Issue 2: "Table I as the default set, loadable from TOML/JSON (params/ folder)".
+    // Table I is the default set, and a parameter file in params/ holds it.
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("params/table_i.toml");
     assert!(
         path.exists(),
-        "{} is missing: issue 2 asks for Table I as a parameter file",
+        "{} is missing: Table I ships as a parameter file",
         path.display()
     );
     let p: Params = params::load(&path).unwrap_or_else(|e| panic!("{e}"));

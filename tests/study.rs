@@ -1,4 +1,4 @@
-//! Integration tests of the brake blender and the drive-schedule study (issue 3; seed 000
+//! Integration tests of the brake blender and the drive-schedule study (seed 000
 //! §III–IV, Tables II–III).
 //!
 //! The blenders (exact P7 per evaluation, and the interpolated loss table) and the study
@@ -629,7 +629,7 @@ fn eq_10_at_rest_puts_copper_loss_on_the_battery_at_zero_speed() {
             );
             gaps.push((a.wh_per_mile, b.wh_per_mile));
         }
-        // The low-speed shift II − IV under both readings, beside the paper's (README).
+        // The low-speed shift II − IV under both readings, beside the paper's (docs/results.md).
         let paper = paper_wh_per_mile(name, Strategy::ElectricAsRequested).unwrap()
             - paper_wh_per_mile(name, Strategy::ShiftLowSpeed).unwrap();
         let (lit, zer) = (gaps[0].0 - gaps[1].0, gaps[0].1 - gaps[1].1);

@@ -19,7 +19,7 @@
 //! messages are checked against the model; outputs and derivatives against a reference
 //! co-simulation model at the instance's inputs and parameters (`model::Reference`).
 //!
-//! What the model predicts beyond the standard is this FMU's documented contract (README,
+//! What the model predicts beyond the standard is this FMU's documented contract (docs/fmi.md,
 //! `fmi-layer/src/instance.rs`): a rejected call logs why and changes no value; under FMI
 //! 2.0 it returns fmi2Error and the instance stays where it was (the standard allows it to
 //! become unusable), under FMI 3.0 an fmi3Error terminates (§2.3.1) and a value outside its

@@ -9,7 +9,7 @@
 //!   solved by sequential convex programming with clarabel ([`solve_horizon`]).
 //!
 //! With the defaults (`params/axle_fsae.toml`) the §VI event reproduces the paper's
-//! energies at tolerances 1.0 and 1.3 (figures in the README, asserted by `tests/axle.rs`).
+//! energies at tolerances 1.0 and 1.3 (figures in docs/results.md, asserted by `tests/axle.rs`).
 
 pub mod event;
 pub mod horizon;

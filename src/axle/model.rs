@@ -90,7 +90,8 @@ pub struct AxleParams {
     /// v(t_i), speed at the start of the braking event, m/s. Default 19 (§VI).
     pub initial_speed_m_s: f64,
     /// Forward-Euler time step of the braking event, s. Default 1 ms, converged (what
-    /// halving it changes: README, asserted by `tests/axle.rs`'s `time_step_has_converged`).
+    /// halving it changes: docs/results.md, asserted by `tests/axle.rs`'s
+    /// `time_step_has_converged`).
     pub time_step_s: f64,
     /// g, acceleration of gravity, m/s². Default 9.81.
     pub gravity_m_s2: f64,

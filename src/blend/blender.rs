@@ -54,7 +54,7 @@ crate::items! {
             "drive demand beyond P1 delivered with the losses held at P1's (non-physical option)",
         /// No torque between zero and the demand is feasible at this speed: near the maximum
         /// speed only braking torques are (holding zero torque there needs more current than
-        /// I_max allows; README, "Modelling choices"), and the demand asks for less braking, none or
+        /// I_max allows; docs/modelling.md), and the demand asks for less braking, none or
         /// drive. The machine idles (zero torque and current), friction takes any braking and
         /// a drive demand goes unmet; the region is `Infeasible`.
         NoFeasibleTorque = "no_feasible_torque",
@@ -92,8 +92,8 @@ pub struct BlendSettings {
     /// Loss-table and boundary-table speed resolution, rad/s. Default 10.
     ///
     /// The default 2 N·m × 10 rad/s comes from the resolution table of
-    /// `cargo bench --bench machine` (README, "Loss-map resolution": build time, memory,
-    /// interpolation and Wh/mile error of each resolution).
+    /// `cargo bench --bench machine` (docs/performance.md, "Loss-map resolution": build time,
+    /// memory, interpolation and Wh/mile error of each resolution).
     pub table_speed_step_rad_s: f64,
 }
 

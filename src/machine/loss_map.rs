@@ -93,12 +93,12 @@ impl fmt::Display for LossMapError {
 impl std::error::Error for LossMapError {}
 
 /// Most speed rows of a boundary table: each costs a P1–P6 solve in exact mode, so this
-/// bounds the time of a boundary-table build (the README's P1–P6 figure gives the cost per
-/// row).
+/// bounds the time of a boundary-table build (docs/performance.md's P1–P6 figure gives the
+/// cost per row).
 pub const MAX_BOUNDARY_ROWS: usize = 10_000;
 
 /// Most loss-map nodes, 16 bytes each: this bounds a build's memory to 80 MB and its time
-/// (the README's loss-map figure gives the cost per node).
+/// (docs/performance.md's loss-map figure gives the cost per node).
 pub const MAX_NODES: usize = 5_000_000;
 
 /// The minimum-loss map on a regular (T, ω) grid.

@@ -1,4 +1,4 @@
-"""Issue 15's side-by-side benchmark, in one run: the first UDDS run of a fresh process
+"""The side-by-side benchmark, in one run: the first UDDS run of a fresh process
 through RegenBlend.fmu from the compiled C host (fmi2Instantiate .. every sample stepped),
 a second instance of that process and an fmi2Reset one, against FASTSim 3.1's UDDS walk
 (2016 Nissan Leaf 30 kWh, the stock BEV) timed in this process, reps interleaved.

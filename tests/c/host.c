@@ -4,7 +4,7 @@
  * way a simulation tool does, in Co-Simulation and (when the FMU offers it) Model Exchange with
  * its own explicit Euler integrator. Run under valgrind memcheck by tests/python/test_c_host.py,
  * under wine and (built for aarch64) under qemu-user by tests/python/test_platforms.py; also
- * the per-step benchmark of issue 7 (`bash tests/c/run.sh --bench`).
+ * the per-step benchmark against the floor FMU (`bash tests/c/run.sh --bench`).
  *
  *   host FMU_DIR DEMAND_CSV [--cycles N]             check run (schedule, FMU states, cycles)
  *   host FMU_DIR DEMAND_CSV --bench [--floor FLOOR_DIR] [--hz H] [--reps R]
@@ -13,7 +13,7 @@
  *   host FMU_DIR DEMAND_CSV --count-allocations [--steps N] [--floor FLOOR_DIR]
  *                                                    heap calls on the per-step path (must be 0)
  *   host FMU_DIR DEMAND_CSV --first-run [--set NAME=VALUE]
- *                                                    issue 15: the first run of this process
+ *                                                    the first run of this process
  *                                                    (instantiate, initialize, every sample),
  *                                                    then a second instance and an fmi2Reset
  *                                                    one, each timed (tests/c/first_run.py)
@@ -554,7 +554,7 @@ static int count_allocations(const Fmu *rb, const Fmu *floor_fmu, const Demand *
     return bad;
 }
 
-/* ------------------------------------------------------------------ first run (issue 15) */
+/* ------------------------------------------------------------------ first run */
 
 /* The value reference of the Real variable `name` (NO_VR if none). */
 static fmi2ValueReference real_vr(const Fmu *f, const char *name) {

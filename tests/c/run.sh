@@ -2,13 +2,13 @@
 # Builds the C host (tests/c/host.c) with the system gcc and runs it on the packed FMU.
 #   bash tests/c/run.sh                       check run (schedule, FMU states, 1,000 cycles)
 #   bash tests/c/run.sh --valgrind            the same under valgrind memcheck
-#   bash tests/c/run.sh --bench [host args]   issue 7's FMU benchmark: per-step cost
+#   bash tests/c/run.sh --bench [host args]   the FMU benchmark: per-step cost
 #                                             (fmi2SetReal of 3 inputs + fmi2DoStep +
 #                                             fmi2GetReal of every Real output) on FTP at
 #                                             10 Hz for the floor FMU (fmu/floor, built
 #                                             here), table and exact mode; initialization
 #                                             time; heap calls on the per-step path
-#   bash tests/c/run.sh --first-run [--reps N] issue 15's side by side: the first UDDS
+#   bash tests/c/run.sh --first-run [--reps N] side by side: the first UDDS
 #                                             run of a fresh process (instantiate ..
 #                                             every sample), a second instance and an
 #                                             fmi2Reset one, against FASTSim 3.1's UDDS

@@ -122,7 +122,7 @@ def test_heap_call_parser_reads_counts():
 
 
 def test_benchmark_mode_reports_figures_per_step(counting_host):
-    # Only that the mode works (figures are for issue 7's benchmark, never asserted here).
+    # Only that the mode works (its figures are the benchmark's, never asserted here).
     exe, fmu_dir, csv = counting_host
     r = subprocess.run([str(exe), str(fmu_dir), str(csv), "--bench", "--reps", "1",
                         "--loss-model", "exact"], capture_output=True, text=True)

@@ -58,7 +58,7 @@ def free_port():
 
 
 def bare_env(bin_dir):
-    """A process environment with `bin_dir` first on PATH and nothing of this session's
+    """A process environment with `bin_dir` first on PATH and nothing of the test process's
     Python (no PYTHONPATH, no VIRTUAL_ENV)."""
     keep = {k: v for k, v in os.environ.items()
             if k in ("HOME", "LANG", "LC_ALL", "TMPDIR", "OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")}

@@ -1,4 +1,4 @@
-"""The C host's --first-run mode and tests/c/first_run.py (issue 15's side-by-side
+"""The C host's --first-run mode and tests/c/first_run.py (the side-by-side
 benchmark) work: three timed lives of an instance per process, a parameter set before
 initialization, and the table against FASTSim. Figures are never asserted here."""
 

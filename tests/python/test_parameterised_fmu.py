@@ -1,4 +1,4 @@
-"""`regenblend fmu --params FILE --out NAME.fmu` (issue 14.4): a parameterised FMU whose
+"""`regenblend fmu --params FILE --out NAME.fmu`: a parameterised FMU whose
 modelDescription.xml start values and resources/params.toml are one parameter set, so an
 importer that applies the XML's start values (most do) sets exactly the packed parameters;
 the binary and its GUID are the template's; the parameter set's loss map is shipped. An

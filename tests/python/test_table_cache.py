@@ -1,4 +1,4 @@
-"""Issue 15 through the FMU: an instance whose loss map came from the shipped
+"""The shipped and cached tables through the FMU: an instance whose loss map came from the shipped
 resources/loss_map.rblm, or from the process cache (a second instance, an fmi2Reset one, a
 parameter set differing only in what the map does not depend on), gives every Real output
 at every UDDS step with the same bits as an instance that built its map itself.

@@ -206,7 +206,8 @@ fn energy_at_a_tenth_of_a_second_agrees_with_the_open_loop_study_where_both_are_
         if study_error.abs() < 0.01 {
             assert!(closed_vs_study.abs() < 0.01, "{s:?}: {closed_vs_study}");
         } else {
-            // NYCC: stop-and-go, large accelerations, 1 Hz study well below its converged value (README, "Closed loop").
+            // NYCC: stop-and-go, large accelerations, 1 Hz study well below its converged value
+            // (docs/closed-loop.md).
             assert_eq!(s, ScheduleChoice::Nycc);
             assert!(
                 closed_vs_study > 0.01 && study_error < -0.05,

@@ -154,7 +154,7 @@ const ME_GETTABLE: u32 = mask![
 ];
 
 impl Call {
-    /// The states in which the call is legal. Interpretations (documented in the README):
+    /// The states in which the call is legal. Interpretations (documented in docs/fmi.md):
     /// fmi2FreeInstance is also accepted in `fatal`, so a host can release an instance
     /// whose computation panicked; fmi2GetDerivatives and the nominals are also accepted
     /// in initialization mode, where the Reference FMUs refuse them and the standard's

@@ -135,7 +135,7 @@ fn the_integral_does_not_wind_up_where_the_force_is_not_delivered() {
     let (lag_w, lead_w, integral_w, _) = limited_loop(1200.0, 0.1, false);
     println!("behind {lag} / {lag_w} m/s, ahead {lead} / {lead_w} m/s (with / without)");
     assert!(lag > 1.0 && lag_w > 1.0, "{lag}, {lag_w} m/s behind");
-    // The README's figures: 7 m/s behind, 0.4 m/s ahead with, 4.3 m/s without.
+    // docs/closed-loop.md's figures: 7 m/s behind, 0.4 m/s ahead with, 4.3 m/s without.
     assert!((lag - 7.0).abs() < 0.1, "{lag}");
     assert!(
         (lead - 0.44).abs() < 0.01 && (lead_w - 4.34).abs() < 0.01,

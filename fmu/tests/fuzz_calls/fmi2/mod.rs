@@ -213,7 +213,7 @@ impl Adapter for Fmi2 {
             .collect()
     }
 
-    /// The documented contract (README, FMI 2.0 §2.1.5): the logStatus* categories are
+    /// The documented contract (docs/fmi.md, FMI 2.0 §2.1.5): the logStatus* categories are
     /// always reported; loggingOn true turns on logEvents, logCalls only when asked for.
     fn initial_logging(logging_on: bool) -> [bool; 6] {
         let on = |name: &str| name.starts_with("logStatus") || (logging_on && name == "logEvents");

@@ -1,6 +1,6 @@
 //! FMI 2.0's two state tables, Co-Simulation (§4.2.4) and Model Exchange (§3.2.3), the
 //! names of their columns, and where this FMU documents that it accepts more: written from
-//! the standard, not from `fmi-layer/src/state_machine.rs`. (Their footnotes on which
+//! the standard, not from `fmi-layer/src/standard/fmi2.rs`. (Their footnotes on which
 //! variables may be set where are `model::may_set`, which FMI 3.0 states alike.)
 
 use crate::fuzz_calls::model::Phase;
@@ -196,8 +196,8 @@ pub const ME_TABLE: &[(&str, &str)] = &[
 ];
 
 /// Interpretations: where this FMU documents that it accepts a call the standard's table
-/// does not mark (the doc comment of `Call::legal_states` in `fmi-layer/src/state_machine.rs`
-/// and the README), as (interface, function, extra columns). Kept apart from the tables so
+/// does not mark (the doc comment of `Call::legal_states` in `fmi-layer/src/standard/fmi2.rs`
+/// and docs/fmi.md), as (interface, function, extra columns). Kept apart from the tables so
 /// that each is visibly a choice of this FMU, not the standard.
 /// Not here because the fuzzer never reaches the state: fmi2FreeInstance is also accepted
 /// in `fatal` (fmu/tests/panic_probe.rs covers it).

@@ -2,7 +2,7 @@
 //! Instantiated, §2.3.3 Initialization Mode, §2.3.5 Event Mode, §3.2.1 Continuous-Time
 //! Mode, §4.2.1 Step Mode, §2.3.8 Terminated), its super states (§2.3.1 FMU State Settable,
 //! §2.3.4 Initialized), the functions of one interface only, and this FMU's documented
-//! readings of it: written from the standard, not from `fmi-layer/src/state_machine3.rs`.
+//! readings of it: written from the standard, not from `fmi-layer/src/standard/fmi3.rs`.
 //! (Which variables may be set where is `model::may_set`, which FMI 2.0 states alike.)
 
 use crate::fuzz_calls::model::Phase;
