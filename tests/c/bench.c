@@ -6,11 +6,12 @@
  *        order that rotates by one case per rep, each a whole schedule on a fresh instance;
  *        prints each case's median ns per step and, per rep, RegenBlend's time over the
  *        Feedthrough's of the same standard and rep, as the median of those ratios
- *   bench FT2_DIR RB2_DIR FT3_DIR RB3_DIR DEMAND_CSV [--hz H] --run CASE
- *        one whole schedule of CASE (fmi2-feedthrough, fmi2-table, fmi2-exact,
+ *   bench FT2_DIR RB2_DIR FT3_DIR RB3_DIR DEMAND_CSV [--hz H] --run CASE [--reps R]
+ *        R whole schedules (default 1) of CASE (fmi2-feedthrough, fmi2-table, fmi2-exact,
  *        fmi3-feedthrough, fmi3-table, fmi3-exact) in measured_fmi2 / measured_fmi3, for
  *        valgrind --tool=callgrind --collect-atstart=no --toggle-collect=measured_fmi*:
- *        the instructions of the steps alone (tests/c/bench.sh divides by the steps)
+ *        the instructions of the steps alone (tests/c/bench.sh divides by the steps), or
+ *        for a sampling profiler (bench.sh --profile)
  *
  * One step, for every case alike: the Set of 3 Float64 values (fmi2SetReal, fmi3SetFloat64;
  * RegenBlend: speed, drive_demand, brake_demand; Feedthrough: Float64_continuous_input,
@@ -209,7 +210,7 @@ int main(int argc, char **argv) {
         return 2;
     }
     double hz = 10.0;
-    int reps = 11;
+    int reps = -1; /* not given: 11 for the wall clock, 1 for --run */
     const char *only = NULL;
     for (int i = 6; i < argc; i++) {
         if (!strcmp(argv[i], "--hz") && i + 1 < argc) hz = atof(argv[++i]);
@@ -217,7 +218,8 @@ int main(int argc, char **argv) {
         else if (!strcmp(argv[i], "--run") && i + 1 < argc) only = argv[++i];
         else die("unknown argument %s", argv[i]);
     }
-    if (!(hz > 0) || reps < 1) die("--hz and --reps must be positive");
+    if (!(hz > 0) || (reps != -1 && reps < 1)) die("--hz and --reps must be positive");
+    if (reps == -1) reps = only ? 1 : 11;
     static Fmi2Fmu ft2, rb2;
     static Fmi3Fmu ft3, rb3;
     fmi2_load(&ft2, argv[1]);
@@ -231,8 +233,8 @@ int main(int argc, char **argv) {
         int i = 0;
         while (i < CASES && strcmp(k[i].label, only)) i++;
         if (i == CASES) die("--run %s: no such case", only);
-        run(&k[i], &d);
-        printf("ran %s: %zu steps\n", only, d.n - 1);
+        for (int r = 0; r < reps; r++) run(&k[i], &d);
+        printf("ran %s: %zu steps\n", only, (size_t)reps * (d.n - 1));
     } else {
         wall_clock(k, &d, reps);
     }
