@@ -1,9 +1,9 @@
 """The per-step cost against the Reference FMU Feedthrough, in instructions
 (`bash tests/c/bench.sh --instructions`: callgrind counts the steps of tests/c/bench.c, a
 figure load does not move): through FMI 2.0 and FMI 3.0, one step of RegenBlend in table
-mode costs at most 2.0 times the Feedthrough's step, and exact mode no more than before the
-per-step work (the ratios of docs/performance.md's "before" column, rounded up). The wall
-clock ratios of the same script vary with the machine and are reported, never asserted."""
+mode costs at most 2.0 times the Feedthrough's step, and exact mode no more than the build
+the bound was set on. The wall clock ratios of the same script vary with the machine and
+are reported, never asserted (docs/performance.md)."""
 
 import re
 import shutil
@@ -16,8 +16,9 @@ from importers import REFERENCE, require_importers
 from test_fmi3 import FMU3
 
 BENCH = ROOT / "tests" / "c" / "bench.sh"
-# Table mode: the target. Exact mode: 8 670 / 1 053 (FMI 2.0) and 8 769 / 1 094 (FMI 3.0)
-# instructions per step before the per-step work, rounded up.
+# Table mode: the target. Exact mode: the ratios of commit 61d274f, 8 670 / 1 053 (FMI 2.0)
+# and 8 769 / 1 094 (FMI 3.0) instructions per step, rounded up: measured as
+# docs/performance.md measures another build (REGENBLEND_FMU, REGENBLEND_FMU3).
 BOUND = {"table": 2.0, "exact": {"fmi2": 8.24, "fmi3": 8.02}}
 LINE = re.compile(r"^instructions (fmi[23])-(feedthrough|table|exact) (\d+)"
                   r"(?:  ratio to the Feedthrough ([\d.]+))?$", re.M)
