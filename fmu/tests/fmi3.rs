@@ -407,7 +407,12 @@ fn a_refused_step_is_discard_and_stays_in_step_mode() {
             Status::OK
         );
         assert_eq!(do_step(c, 0.0, 1.0), (Status::Discard, 0.0));
-        let m = &log.all()[0];
+        // The refusing call also says (once) that the refused inputs leave the model's range.
+        let said = log.all();
+        assert_eq!(said.len(), 2, "{said:?}");
+        let (w, m) = (&said[0], &said[1]);
+        assert_eq!((w.status, w.category.as_str()), (1, "logStatusWarning"));
+        assert!(w.message.contains("(machine.range = "), "{w:?}");
         assert_eq!((m.status, m.category.as_str()), (2, "logStatusDiscard"));
         assert!(m.message.starts_with("fmi3DoStep: "), "{m:?}");
         let moderate = [10.0, 300.0, 0.0];
@@ -415,11 +420,10 @@ fn a_refused_step_is_discard_and_stays_in_step_mode() {
             fmi3SetFloat64(c, vrs.as_ptr(), 3, moderate.as_ptr(), 3),
             Status::OK
         );
-        // The step goes on; the model reports (once) that the refused inputs left its range.
+        // The step goes on at inputs within the range, with nothing left to report.
         log.clear();
-        assert_eq!(do_step(c, 0.0, 1.0), (Status::Warning, 1.0));
-        let w = &log.all()[0];
-        assert!(w.message.contains("(machine.range = "), "{w:?}");
+        assert_eq!(do_step(c, 0.0, 1.0), (Status::OK, 1.0));
+        assert!(log.all().is_empty(), "{:?}", log.all());
         assert_eq!(do_step(c, 1.0, 1.0), (Status::OK, 2.0));
         // Taken back to the start, the instance is where it was before the refused step.
         let mut s: fmi3FMUState = ptr::null_mut();
