@@ -96,6 +96,57 @@ fn a_step_that_overflows_names_the_total_and_changes_nothing() {
     assert_eq!(*m.totals(), before);
 }
 
+/// What lets the FMU step before it reads the state derivatives
+/// (`FmuModel::STEP_REFUSES_NON_FINITE_DERIVATIVES`): at any inputs, however absurd, a step
+/// at which a rate is not finite is refused and changes nothing, while one at which every
+/// rate is finite goes through. Brute force over speeds, demands and step sizes from zero
+/// to beyond f64, NaN included.
+#[test]
+fn a_rate_that_is_not_finite_refuses_the_step() {
+    let values = [
+        0.0,
+        1.0,
+        30.0,
+        1e6,
+        1e154,
+        1e300,
+        f64::MAX,
+        f64::INFINITY,
+        f64::NAN,
+    ];
+    let (mut refused, mut stepped) = (0, 0);
+    let mut m = prepared(CoSimParams::default());
+    for speed in values {
+        for brake in values {
+            for drive in values {
+                driving(&mut m, speed, brake, drive);
+                let finite = m.rates().values().iter().all(|r| r.is_finite());
+                for h in [1e-3, 0.1, 1.0] {
+                    let before = *m.totals();
+                    let result = m.try_step(h);
+                    if finite {
+                        // A finite rate can still overflow its total: not this claim.
+                        stepped += usize::from(result.is_ok());
+                    } else {
+                        let e = result.expect_err("a rate is not finite");
+                        assert!(matches!(e, CoSimError::StepOverflow { .. }), "{e:?}");
+                        assert_eq!(
+                            m.totals().values().map(f64::to_bits),
+                            before.values().map(f64::to_bits)
+                        );
+                        refused += 1;
+                    }
+                }
+            }
+        }
+    }
+    // Both sides of the claim were exercised.
+    assert!(
+        refused > 1000 && stepped > 100,
+        "refused {refused}, stepped {stepped}"
+    );
+}
+
 #[test]
 fn restore_keeps_the_built_blender_when_the_fixed_parameters_are_unchanged() {
     let mut a = prepared(CoSimParams::default());

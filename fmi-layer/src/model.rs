@@ -170,16 +170,18 @@ pub trait FmuModel: Clone + 'static {
     fn reset_time(&mut self, start_time: f64);
     /// Recomputes the outputs from the inputs, parameters and states.
     fn evaluate(&mut self);
-    /// Whether every continuous state's derivative is certainly finite, known more cheaply
-    /// than by reading each through its getter; `false` (the default) lets the layer read
-    /// them, as it does before every step. A model answers `true` only when it is sure.
-    fn derivatives_known_finite(&self) -> bool {
-        false
-    }
+    /// Whether [`FmuModel::step`] itself refuses (an error, nothing changed) every step at
+    /// which a continuous state's derivative is not finite. `false` (the default): the
+    /// layer reads each derivative through its getter before every step and refuses the
+    /// step itself. `true`: the layer calls `step` first and reads the derivatives only
+    /// when it refused, to name the one that is not finite; the refusal, its message and
+    /// the instance afterwards are the same either way.
+    const STEP_REFUSES_NON_FINITE_DERIVATIVES: bool = false;
     /// Co-Simulation: advances `h` seconds with the inputs held; the outputs stay valid
-    /// (see the trait documentation). The layer calls it only when every Real output is
-    /// finite. On error nothing has changed. Called once per step: must not allocate, log
-    /// or do file I/O on success.
+    /// (see the trait documentation). The layer calls it only when every state derivative
+    /// is finite, unless [`FmuModel::STEP_REFUSES_NON_FINITE_DERIVATIVES`]. On error
+    /// nothing has changed. Called once per step: must not allocate, log or do file I/O on
+    /// success.
     fn step(&mut self, h: f64) -> Result<(), Self::Error>;
     /// The next warning about leaving the model's range, if any: the layer polls after
     /// each evaluation and step until `None`, logs each under `logStatusWarning` and

@@ -202,11 +202,11 @@ impl FmuModel for RegenBlend {
         self.0.evaluate();
     }
 
-    /// The state derivatives are rates of the model (`CoSim::rates`), all checked at once.
-    #[inline]
-    fn derivatives_known_finite(&self) -> bool {
-        self.rates_finite()
-    }
+    /// `CoSim::try_step` refuses a step whose totals would not be finite, and the states
+    /// are totals integrated over their rates, which are the state derivatives: a total
+    /// plus a non-finite rate times a finite step is not finite (`tests/cosim.rs`,
+    /// `a_rate_that_is_not_finite_refuses_the_step`).
+    const STEP_REFUSES_NON_FINITE_DERIVATIVES: bool = true;
 
     /// The layer has checked that every Real output is finite (the increments are).
     #[inline]

@@ -524,12 +524,6 @@ impl CoSim {
         &mut self.totals
     }
 
-    /// Whether every rate of [`CoSim::rates`] is finite (the layer's check of the state
-    /// derivatives before a step, in one computation of the rates).
-    pub fn rates_finite(&self) -> bool {
-        self.rates().all_finite()
-    }
-
     /// Model Exchange: the host sets the state of charge. Outside [0, 1] it is kept as set
     /// (the host's solver integrates it; `soc_policy` acts on Co-Simulation steps), but
     /// `battery.soc_range` says so and [`CoSim::take_warning`] warns once per episode.
@@ -611,11 +605,6 @@ impl Totals {
     #[inline(never)]
     fn find_non_finite(&self) -> Option<(&'static str, f64)> {
         self.named().into_iter().find(|(_, v)| !v.is_finite())
-    }
-
-    /// Whether every total is finite.
-    pub fn all_finite(&self) -> bool {
-        self.first_non_finite().is_none()
     }
 
     /// Whether every total is finite, without a branch or a dependency chain per total

@@ -113,9 +113,18 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
         // The host's time is the time (within the tolerance): rounding does not accumulate.
         self.model.set_time(t);
         // The outputs stay valid: they depend on the inputs and parameters only (FmuModel).
-        let checked = match self.non_finite_derivative() {
-            Some(e) => Err(e),
-            None => self.model.step(h).map_err(StepRefused::Model),
+        let checked = if M::STEP_REFUSES_NON_FINITE_DERIVATIVES {
+            match self.model.step(h) {
+                Ok(()) => Ok(()),
+                Err(e) => Err(self
+                    .non_finite_derivative()
+                    .unwrap_or(StepRefused::Model(e))),
+            }
+        } else {
+            match self.non_finite_derivative() {
+                Some(e) => Err(e),
+                None => self.model.step(h).map_err(StepRefused::Model),
+            }
         };
         match checked {
             Ok(()) => self.warnings(call),
@@ -136,9 +145,6 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     /// Why the step cannot be integrated, if the derivative of a state (what a step
     /// integrates) is not finite (NaN or infinite).
     fn non_finite_derivative(&self) -> Option<StepRefused<M::Error>> {
-        if self.model.derivatives_known_finite() {
-            return None;
-        }
         let (state, value) = self.states.iter().find_map(|s| {
             let x = (s.derivative)(&self.model).real();
             (!x.is_finite()).then_some((s.name, x))
