@@ -3,7 +3,7 @@
 //! paper's Table III.
 //!
 //! The study drives the co-simulation model ([`CoSim`]) the FMU wraps: each sample's
-//! demand is set as the inputs and held until the next sample ([`CoSim::step`]), so the
+//! demand is set as the inputs and held until the next sample ([`CoSim::try_step`]), so the
 //! energies come from the one integrator, the left-rectangle rule
 //! E = Σ_{k=0}^{n−2} P_k (t_{k+1} − t_k), exactly what a co-simulation with zero-order-hold
 //! inputs at the sample times computes. Every [`CoSimParams`](crate::cosim::CoSimParams)

@@ -21,7 +21,8 @@
 //! result. The cache is emptied when the last [`Lease`] (held by each co-simulation model)
 //! is dropped, so that an FMU library unloaded after its last instance leaks nothing.
 
-use super::blender::{BlendError, BlendSettings, BoundaryTable, LossModel};
+use super::blender::{BlendError, BlendSettings, LossModel};
+use super::boundary_table::BoundaryTable;
 use super::optimal::SmoothOptimum;
 use crate::machine::{
     machine_of_map_inputs, map_inputs, max_speed, LossMap, LossMapError, Machine, MAP_FILE_HEADER,

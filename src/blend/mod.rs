@@ -56,13 +56,14 @@ crate::items! {
 }
 
 mod blender;
+mod boundary_table;
 pub mod cache;
 mod optimal;
 mod rear_axle;
 pub mod tables_file;
 
 pub use blender::{
-    BlendError, BlendResult, BlendSettings, Blender, BoundaryTable, LossModel, MotoringLimit,
-    OperatingRange,
+    BlendError, BlendResult, BlendSettings, Blender, LossModel, MotoringLimit, OperatingRange,
 };
+pub use boundary_table::BoundaryTable;
 pub use rear_axle::{blend_rear_axle, BrakedAxle, FrictionMode, RearAxleResult, RegenLimit};

@@ -11,7 +11,7 @@
 //! columns (u64), the column torques (f64), then a checksum of this part before it (u64,
 //! the map file's FNV-1a).
 
-use super::blender::BoundaryTable;
+use super::boundary_table::BoundaryTable;
 use super::cache::Tables;
 use super::optimal::SmoothOptimum;
 use crate::machine::{map_file_checksum, LossMap, MapFileError};
