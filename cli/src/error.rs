@@ -6,6 +6,8 @@ use regenblend::cosim::CoSimError;
 use regenblend::machine::LossMapError;
 use regenblend::params::{ParamError, Problems};
 use regenblend::schedule::ScheduleError;
+use regenblend_package::archive::ArchiveError;
+use regenblend_package::fmu::PackageError;
 use std::fmt;
 use std::path::PathBuf;
 
@@ -22,11 +24,19 @@ pub enum CliError {
     CoSim(CoSimError),
     /// The loss map could not be built.
     LossMap(LossMapError),
-    /// A file or folder that could not be written.
+    /// A file or folder that could not be read or written.
     Io {
         path: PathBuf,
         source: std::io::Error,
     },
+    /// A command-line argument the command needs and was not given.
+    MissingArgument(&'static str),
+    /// `regenblend fmu`'s template archive: not found, or not this build's.
+    Template(TemplateError),
+    /// A parameterised FMU's files that could not be written from its parameter set.
+    Package(PackageError),
+    /// An archive that could not be packed.
+    Archive(ArchiveError),
     /// A figure that could not be drawn to its file.
     Plot {
         path: PathBuf,
@@ -45,6 +55,10 @@ impl fmt::Display for CliError {
             CliError::CoSim(e) => write!(f, "{e}"),
             CliError::LossMap(e) => write!(f, "{e}"),
             CliError::Io { path, source } => write!(f, "{}: {source}", path.display()),
+            CliError::MissingArgument(what) => write!(f, "{what}"),
+            CliError::Template(e) => write!(f, "{e}"),
+            CliError::Package(e) => write!(f, "{e}"),
+            CliError::Archive(e) => write!(f, "{e}"),
             CliError::Plot { path, source } => write!(f, "{}: {source}", path.display()),
             CliError::Json(e) => write!(f, "{e}"),
         }
@@ -60,6 +74,9 @@ impl std::error::Error for CliError {
             CliError::CoSim(e) => Some(e),
             CliError::LossMap(e) => Some(e),
             CliError::Io { source, .. } => Some(source),
+            CliError::MissingArgument(_) | CliError::Template(_) => None,
+            CliError::Package(e) => Some(e),
+            CliError::Archive(e) => Some(e),
             CliError::Plot { source, .. } => Some(source),
             CliError::Json(e) => Some(e),
         }
@@ -82,5 +99,48 @@ from!(
     Schedule(ScheduleError),
     CoSim(CoSimError),
     LossMap(LossMapError),
+    Template(TemplateError),
+    Package(PackageError),
+    Archive(ArchiveError),
     Json(serde_json::Error)
 );
+
+/// Why `regenblend fmu` has no template archive to take the binaries from.
+#[derive(Debug)]
+pub enum TemplateError {
+    /// None given and none beside the executable's target folder.
+    NotFound,
+    /// The archive holds no modelDescription.xml.
+    NoModelDescription(PathBuf),
+    /// The archive's GUID or instantiation token is not this build's interface.
+    OtherInterface {
+        path: PathBuf,
+        attribute: &'static str,
+        expected: String,
+    },
+}
+
+impl fmt::Display for TemplateError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            TemplateError::NotFound => write!(
+                f,
+                "no template archive: pass --from RegenBlend.fmu (`cargo build --release` \
+                 packs target/fmu/RegenBlend.fmu)"
+            ),
+            TemplateError::NoModelDescription(path) => {
+                write!(f, "{}: no modelDescription.xml", path.display())
+            }
+            TemplateError::OtherInterface {
+                path,
+                attribute,
+                expected,
+            } => write!(
+                f,
+                "{}: its {attribute} is not {expected}, this tool's interface: pack it from \
+                 the same build",
+                path.display()
+            ),
+        }
+    }
+}

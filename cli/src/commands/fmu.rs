@@ -6,6 +6,7 @@
 //! (`regenblend_package::fmu`), so the XML's start values and the parameter file
 //! agree: an importer that applies start values sets exactly the packed parameters.
 
+use crate::error::{CliError, TemplateError};
 use fmi_layer::xml::value_text;
 use model_description::Version;
 use regenblend::cosim::CoSimParams;
@@ -17,8 +18,11 @@ use std::path::{Path, PathBuf};
 /// The parameter set of `path`: an FMU parameter file (the format of resources/params.toml,
 /// `ev.*` for Table I), or a Table I file as `regenblend params` writes it. Parameters the
 /// file leaves out take their defaults (the packed resources/params.toml lists them all).
-fn load(path: &Path) -> Result<CoSimParams, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+fn load(path: &Path) -> Result<CoSimParams, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let name = path.display().to_string();
     match params::from_str::<CoSimParams>(&text, &name) {
         Ok(set) => Ok(set),
@@ -27,16 +31,14 @@ fn load(path: &Path) -> Result<CoSimParams, String> {
                 ev,
                 ..CoSimParams::default()
             }),
-            Err(_) => Err(fmu_error.to_string()),
+            Err(_) => Err(fmu_error.into()),
         },
     }
 }
 
 /// "name = value" of every parameter whose start value differs from the default FMU's.
-fn changed(set: &CoSimParams) -> Result<Vec<String>, String> {
-    let model = model_description::RegenBlend(
-        regenblend::cosim::CoSim::new(*set).map_err(|e| e.to_string())?,
-    );
+fn changed(set: &CoSimParams) -> Result<Vec<String>, CliError> {
+    let model = model_description::RegenBlend(regenblend::cosim::CoSim::new(*set)?);
     let default = model_description::start_model();
     Ok(model_description::VARIABLES
         .iter()
@@ -50,36 +52,36 @@ fn changed(set: &CoSimParams) -> Result<Vec<String>, String> {
 
 /// The template: the packed RegenBlend.fmu beside the executable's target folder unless
 /// given.
-fn template(from: Option<&Path>) -> Result<PathBuf, String> {
+fn template(from: Option<&Path>) -> Result<PathBuf, TemplateError> {
     if let Some(p) = from {
         return Ok(p.to_path_buf());
     }
-    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
-    let beside = exe
-        .parent()
-        .and_then(Path::parent)
-        .map(|target| target.join("fmu").join("RegenBlend.fmu"));
+    let beside = std::env::current_exe().ok().and_then(|exe| {
+        let target = exe.parent()?.parent()?;
+        Some(target.join("fmu").join("RegenBlend.fmu"))
+    });
     match beside {
         Some(p) if p.is_file() => Ok(p),
-        _ => Err(
-            "no template archive: pass --from RegenBlend.fmu (`cargo build --release` \
-                  packs target/fmu/RegenBlend.fmu)"
-                .into(),
-        ),
+        _ => Err(TemplateError::NotFound),
     }
 }
 
-pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Result<(), String> {
-    let params_path = params_path.ok_or("regenblend fmu needs --params FILE")?;
+pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Result<(), CliError> {
+    let params_path = params_path.ok_or(CliError::MissingArgument(
+        "regenblend fmu needs --params FILE",
+    ))?;
     let set = load(params_path)?;
     let changed = changed(&set)?;
     let template = template(from)?;
-    let entries = archive::read(&template).map_err(|e| format!("{}: {e}", template.display()))?;
+    let entries = archive::read(&template).map_err(|source| CliError::Io {
+        path: template.clone(),
+        source,
+    })?;
     let xml = entries
         .iter()
         .find(|(n, _)| n == "modelDescription.xml")
         .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
-        .ok_or_else(|| format!("{}: no modelDescription.xml", template.display()))?;
+        .ok_or_else(|| TemplateError::NoModelDescription(template.clone()))?;
     // The template's standard: an FMI 3.0 archive names its instantiation token, 2.0 a GUID.
     let (version, attribute, guid) = if xml.contains("fmiVersion=\"3.0\"") {
         let token = model_description::instantiation_token();
@@ -88,21 +90,25 @@ pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
         (Version::Fmi2, "guid", model_description::guid())
     };
     if !xml.contains(&format!("{attribute}=\"{guid}\"")) {
-        return Err(format!(
-            "{}: its {attribute} is not {guid}, this tool's interface: pack it from the same \
-             build",
-            template.display()
-        ));
+        return Err(TemplateError::OtherInterface {
+            path: template,
+            attribute,
+            expected: guid.to_string(),
+        }
+        .into());
     }
-    let written = files_for(&set, version).map_err(|e| e.to_string())?;
+    let written = files_for(&set, version)?;
     let map = format!("resources/{}", regenblend::blend::cache::SHIPPED_MAP_FILE);
     let mut files: Vec<(String, Vec<u8>)> = entries
         .into_iter()
         .filter(|(name, _)| *name != map && !written.iter().any(|(w, _)| w == name))
         .collect();
     files.extend(written);
-    let bytes = archive::pack(&files).map_err(|e| e.to_string())?;
-    std::fs::write(out, bytes).map_err(|e| format!("{}: {e}", out.display()))?;
+    let bytes = archive::pack(&files)?;
+    std::fs::write(out, bytes).map_err(|source| CliError::Io {
+        path: out.to_path_buf(),
+        source,
+    })?;
     let list = if changed.is_empty() {
         "none".to_string()
     } else {

@@ -159,8 +159,23 @@ pub fn model_description_xml() -> String {
     fmi_layer::xml::document(info(), &Echo::new(), Echo::guid())
 }
 
+/// The one thing the floor FMU refuses: FMU-state bytes that are not its own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NotAFloorState {
+    /// The length of the bytes handed over.
+    pub bytes: usize,
+}
+
+impl std::fmt::Display for NotAFloorState {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "not a floor FMU state ({} bytes)", self.bytes)
+    }
+}
+
+impl std::error::Error for NotAFloorState {}
+
 impl FmuModel for Echo {
-    type Error = String;
+    type Error = NotAFloorState;
     type Warning = std::convert::Infallible;
 
     fn info() -> &'static ModelInfo<Self> {
@@ -173,15 +188,15 @@ impl FmuModel for Echo {
             .as_str()
     }
 
-    fn instantiate(_resource_dir: Option<&Path>) -> Result<Self, String> {
+    fn instantiate(_resource_dir: Option<&Path>) -> Result<Self, NotAFloorState> {
         Ok(Self::new())
     }
 
-    fn check_parameters(&self) -> Result<(), String> {
+    fn check_parameters(&self) -> Result<(), NotAFloorState> {
         Ok(())
     }
 
-    fn prepare(&mut self) -> Result<(), String> {
+    fn prepare(&mut self) -> Result<(), NotAFloorState> {
         self.evaluate();
         Ok(())
     }
@@ -194,7 +209,7 @@ impl FmuModel for Echo {
         self.outputs = self.inputs;
     }
 
-    fn step(&mut self, h: f64) -> Result<(), String> {
+    fn step(&mut self, h: f64) -> Result<(), NotAFloorState> {
         self.time_s += h;
         Ok(())
     }
@@ -220,7 +235,7 @@ impl FmuModel for Echo {
         out
     }
 
-    fn restore_state(&mut self, bytes: &[u8], _prepared: bool) -> Result<(), String> {
+    fn restore_state(&mut self, bytes: &[u8], _prepared: bool) -> Result<(), NotAFloorState> {
         Self::check_state(bytes)?;
         let mut x = [0.0; 4];
         for (k, chunk) in bytes[4..].chunks_exact(8).enumerate() {
@@ -232,9 +247,9 @@ impl FmuModel for Echo {
         Ok(())
     }
 
-    fn check_state(bytes: &[u8]) -> Result<(), String> {
+    fn check_state(bytes: &[u8]) -> Result<(), NotAFloorState> {
         if bytes.len() != 4 + 4 * 8 || &bytes[..4] != STATE_MAGIC {
-            return Err(format!("not a floor FMU state ({} bytes)", bytes.len()));
+            return Err(NotAFloorState { bytes: bytes.len() });
         }
         Ok(())
     }
