@@ -208,7 +208,8 @@ impl FmuModel for RegenBlend {
     /// `a_rate_that_is_not_finite_refuses_the_step`).
     const STEP_REFUSES_NON_FINITE_DERIVATIVES: bool = true;
 
-    /// The layer has checked that every Real output is finite (the increments are).
+    /// Refuses, changing nothing, a step whose totals would not be finite (so every step
+    /// whose state derivatives are not: see `STEP_REFUSES_NON_FINITE_DERIVATIVES`).
     #[inline]
     fn step(&mut self, h: f64) -> Result<(), ModelError> {
         // Commits the new totals only when they are all finite: no copy of the model.

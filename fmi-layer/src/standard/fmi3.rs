@@ -204,9 +204,9 @@ const PARTIAL_DERIVATIVES: u32 = mask![
 
 impl Call3 {
     /// The states in which the call is legal for an instance of any interface, from the
-    /// "Allowed Function Calls" of each state and super state. Interpretations (also in the
-    /// docs/fmi.md): fmi3FreeInstance is accepted in `Fatal`, so a host can release an instance
-    /// whose computation panicked; fmi3Get{VariableType} in Instantiated reads start
+    /// "Allowed Function Calls" of each state and super state. Interpretations (also in
+    /// docs/fmi.md): fmi3FreeInstance is accepted in `Fatal`, so a host can release an
+    /// instance whose computation panicked; fmi3Get{VariableType} in Instantiated reads start
     /// values (the state's table lists it; calculated variables are refused there);
     /// fmi3GetNumberOfContinuousStates/EventIndicators, listed in Instantiated and Event
     /// Mode, answer in every state of a Model Exchange instance (the numbers are fixed by
