@@ -190,7 +190,7 @@ fn restore_rebuilds_or_drops_the_blender_when_the_fixed_parameters_differ() {
     assert!(b
         .blender()
         .unwrap()
-        .same_build(&other.ev, &other.blend_settings()));
+        .same_build(&other.ev, &other.blend_settings(), None));
     // Restoring a state from before initialization ended: nothing to build yet.
     let mut c = prepared(CoSimParams::default());
     c.restore_state(&saved, false).unwrap();

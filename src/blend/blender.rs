@@ -9,7 +9,8 @@ use super::cache::{TableKey, Tables};
 use super::optimal::SmoothOptimum;
 use super::{Strategy, StrategyIvReading};
 use crate::machine::{
-    classify, min_loss, LossMap, LossMapError, LossMapPoint, Machine, Region, SpeedColumn,
+    classify, min_loss, LossMap, LossMapError, LossMapPoint, Machine, MeasuredMap, Region,
+    SpeedColumn,
 };
 use crate::params::{ModelOptions, Params, VehicleParams};
 use crate::vehicle::{
@@ -151,6 +152,8 @@ pub struct Blender {
     /// Table mode with the boundary table and the optimum on the loss map's speed grid
     /// (as built): a blend locates its speed once for all of them.
     shared_columns: bool,
+    /// The digest of the measured map it was built from (None: the IPM's dq parameters).
+    measured: Option<u64>,
 }
 
 impl Blender {
@@ -170,6 +173,33 @@ impl Blender {
         Ok(Self::with_tables(params, settings, tables))
     }
 
+    /// A blender on a measured machine map ([`MeasuredMap`]) behind the battery of
+    /// `params` (the dq parameters of `params.machine` are not used). Table mode only:
+    /// exact mode solves the IPM's P7, which a measured map has not; the map is resampled
+    /// onto the settings' table resolution where that is finer than its own grid
+    /// ([`MeasuredMap::loss_map`]).
+    pub fn with_measured(
+        params: &Params,
+        settings: BlendSettings,
+        map: &MeasuredMap,
+    ) -> Result<Self, BlendError> {
+        if settings.loss_model == LossModel::Exact {
+            return Err(LossMapError::MeasuredExact);
+        }
+        let resolution = (
+            settings.table_torque_step_nm,
+            settings.table_speed_step_rad_s,
+        );
+        let map = map.loss_map(&params.battery, Some(resolution));
+        let boundaries = BoundaryTable::from_loss_map(&map);
+        let mut b = Self::with_tables(params, settings, Tables::of(Some(map), boundaries));
+        b.measured = b.loss_map().and_then(|m| match m.origin() {
+            crate::machine::MapOrigin::Measured { digest, .. } => Some(digest),
+            crate::machine::MapOrigin::Ipm => None,
+        });
+        Ok(b)
+    }
+
     fn with_tables(params: &Params, settings: BlendSettings, tables: Tables) -> Self {
         let shared_columns = tables.loss_map.as_deref().is_some_and(|map| {
             tables.boundaries.on_grid_of(map)
@@ -184,13 +214,20 @@ impl Blender {
             settings,
             loss_map: tables.loss_map,
             optimum: tables.optimum,
+            measured: None,
         }
     }
 
     /// Whether this blender was built from the same data, i.e. `Blender::new(params,
-    /// settings)` would build an equal one.
-    pub fn same_build(&self, params: &Params, settings: &BlendSettings) -> bool {
-        self.machine == Machine::new(params.machine, params.battery)
+    /// settings)` (with `map`: [`Blender::with_measured`]) would build an equal one.
+    pub fn same_build(
+        &self,
+        params: &Params,
+        settings: &BlendSettings,
+        map: Option<&MeasuredMap>,
+    ) -> bool {
+        self.measured == map.map(MeasuredMap::digest)
+            && self.machine == Machine::new(params.machine, params.battery)
             && self.vehicle == params.vehicle
             && self.options == params.options
             && self.settings == *settings

@@ -20,7 +20,7 @@ use crate::blend::{
 };
 use crate::bound::{problems, Field, Fields};
 use crate::field;
-use crate::machine::Region;
+use crate::machine::{MeasuredMap, Region};
 use crate::params::{Params, Problem, Validate};
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -197,6 +197,8 @@ pub struct CoSim {
     /// Built from the fixed parameters by [`CoSim::prepare`]; shared (read-only) between
     /// clones so that saving an FMU state does not copy the loss map.
     blender: Option<Arc<Blender>>,
+    /// A measured machine map in place of the IPM's dq parameters ([`CoSim::with_map`]).
+    machine_map: Option<Arc<MeasuredMap>>,
     /// Keeps the process cache of fixed tables alive while this model (or a copy) lives.
     _cache_lease: crate::blend::cache::Lease,
     /// Range episodes and the warnings not yet taken.
@@ -213,6 +215,7 @@ impl CoSim {
             outputs: Outputs::default(),
             totals: Totals::default(),
             blender: None,
+            machine_map: None,
             _cache_lease: Default::default(),
             monitor: range::Monitor::default(),
         };
@@ -230,6 +233,22 @@ impl CoSim {
         Ok(model)
     }
 
+    /// A new model whose machine is the measured map `map` (its losses behind the battery
+    /// of `params`; the dq parameters of `params.ev.machine` are not used), validated.
+    pub fn with_map(
+        params: CoSimParams,
+        map: Option<Arc<MeasuredMap>>,
+    ) -> Result<Self, CoSimError> {
+        let mut s = Self::new(params)?;
+        s.machine_map = map;
+        Ok(s)
+    }
+
+    /// The measured machine map, if the machine is one.
+    pub fn machine_map(&self) -> Option<&MeasuredMap> {
+        self.machine_map.as_deref()
+    }
+
     pub fn prepare(&mut self) -> Result<(), CoSimError> {
         self.params.validate()?;
         self.blender = Some(self.blender_for(&self.params)?);
@@ -241,10 +260,12 @@ impl CoSim {
     /// else a new one.
     fn blender_for(&self, params: &CoSimParams) -> Result<Arc<Blender>, CoSimError> {
         let settings = params.blend_settings();
-        match &self.blender {
-            Some(b) if b.same_build(&params.ev, &settings) => Ok(Arc::clone(b)),
+        let map = self.machine_map.as_deref();
+        match (&self.blender, map) {
+            (Some(b), _) if b.same_build(&params.ev, &settings, map) => Ok(Arc::clone(b)),
+            (_, Some(map)) => Ok(Arc::new(Blender::with_measured(&params.ev, settings, map)?)),
             // Tables shared with earlier instances of this process where their key matches.
-            _ => Ok(Arc::new(Blender::cached(&params.ev, settings)?)),
+            (_, None) => Ok(Arc::new(Blender::cached(&params.ev, settings)?)),
         }
     }
 

@@ -82,7 +82,7 @@ impl CoSim {
         let reusable = self
             .blender
             .as_ref()
-            .is_some_and(|b| b.same_build(&saved.params.ev, &settings));
+            .is_some_and(|b| b.same_build(&saved.params.ev, &settings, self.machine_map()));
         let blender = if reusable || build {
             Some(self.blender_for(&saved.params)?)
         } else {
@@ -110,12 +110,13 @@ impl CoSim {
         let keep = self
             .blender
             .take()
-            .filter(|b| b.same_build(&p.ev, &p.blend_settings()));
+            .filter(|b| b.same_build(&p.ev, &p.blend_settings(), instantiated.machine_map()));
         self.params = instantiated.params;
         self.inputs = instantiated.inputs;
         self.outputs = instantiated.outputs;
         self.totals = instantiated.totals;
         self.blender = keep.or_else(|| instantiated.blender.clone());
         self.monitor = instantiated.monitor;
+        self.machine_map = instantiated.machine_map.clone();
     }
 }

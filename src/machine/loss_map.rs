@@ -64,6 +64,17 @@ impl LossMapPoint {
     }
 }
 
+/// One node of a loss map ([`LossMap::node_rows`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NodeRow {
+    pub speed_rad_s: f64,
+    pub torque_nm: f64,
+    /// [copper, iron] loss at the node, W.
+    pub losses_w: [f64; 2],
+    /// The feasible torque range (lo, hi) of the node's speed column, N·m.
+    pub envelope_nm: (f64, f64),
+}
+
 /// Why a loss map cannot be built.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LossMapError {
@@ -73,6 +84,8 @@ pub enum LossMapError {
     TooLarge { nodes: usize },
     /// No feasible point at zero speed: the parameters describe no usable machine.
     NoCapability,
+    /// Exact P7 asked of a measured map, which has no dq parameters to solve.
+    MeasuredExact,
 }
 
 impl fmt::Display for LossMapError {
@@ -86,6 +99,11 @@ impl fmt::Display for LossMapError {
                 write!(f, "a table of {nodes} entries at this resolution exceeds the limit ({MAX_NODES} loss-map nodes, {} boundary rows); coarsen the resolution", MAX_BOUNDARY_ROWS)
             }
             LossMapError::NoCapability => write!(f, "no torque is feasible at zero speed"),
+            LossMapError::MeasuredExact => write!(
+                f,
+                "loss_model = exact solves P7 of an IPM's dq parameters, which a measured \
+                 machine map has not: use loss_model = table"
+            ),
         }
     }
 }
@@ -101,10 +119,24 @@ pub const MAX_BOUNDARY_ROWS: usize = 10_000;
 /// (docs/performance.md's loss-map figure gives the cost per node).
 pub const MAX_NODES: usize = 5_000_000;
 
+/// Where a loss map's node values come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MapOrigin {
+    /// P7 of the IPM model at every node ([`LossMap::build`]).
+    Ipm,
+    /// A measured map file ([`super::MeasuredMap`]): its hash, and whether it gave the
+    /// copper/iron split (without it the nodes hold the whole loss as copper loss and no
+    /// iron loss: outputs that split the loss report that split, not a measured one).
+    Measured { digest: u64, split_known: bool },
+}
+
 /// The minimum-loss map on a regular (T, ω) grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LossMap {
+    /// The machine (an IPM's dq parameters, unused for a measured map) and the battery
+    /// (eq 5: terminal power to bus current).
     machine: Machine,
+    origin: MapOrigin,
     torque_step: f64,
     speed_step: f64,
     torque_min: f64,
@@ -203,6 +235,7 @@ impl LossMap {
         }
         Ok(Self {
             machine: *machine,
+            origin: MapOrigin::Ipm,
             torque_step: torque_step_nm,
             speed_step: speed_step_rad_s,
             torque_min,
@@ -212,6 +245,41 @@ impl LossMap {
             column_range,
             nodes,
         })
+    }
+
+    /// A map of given nodes (a measured map's, [`super::MeasuredMap::loss_map`]): speed
+    /// columns at 0, step, … and the last at `max_speed_rad_s`, torque nodes from
+    /// `torque_min_nm` every `torque_step_nm`, `column_range` and `nodes` as the fields say.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn from_parts(
+        machine: Machine,
+        origin: MapOrigin,
+        torque_step_nm: f64,
+        speed_step_rad_s: f64,
+        torque_min_nm: f64,
+        n_torque: usize,
+        max_speed_rad_s: f64,
+        column_range: Vec<(f64, f64)>,
+        nodes: Vec<[f64; 2]>,
+    ) -> Self {
+        debug_assert_eq!(nodes.len(), n_torque * column_range.len());
+        Self {
+            machine,
+            origin,
+            torque_step: torque_step_nm,
+            speed_step: speed_step_rad_s,
+            torque_min: torque_min_nm,
+            n_torque,
+            n_speed: column_range.len(),
+            max_speed: max_speed_rad_s,
+            column_range,
+            nodes,
+        }
+    }
+
+    /// Where the node values come from.
+    pub fn origin(&self) -> MapOrigin {
+        self.origin
     }
 
     /// Grid shape (torque nodes, speed nodes).
@@ -357,6 +425,20 @@ impl LossMap {
             let w = (j as f64 * self.speed_step).min(self.max_speed * (1.0 - 1e-9));
             (0..self.n_torque).map(move |i| (self.torque_min + i as f64 * self.torque_step, w))
         })
+    }
+
+    /// Every node as a measured map file holds it ([`super::MeasuredMap`]): speed column
+    /// by speed column, torques up each, with the node's losses ([copper, iron], W) and
+    /// its column's feasible torque range (lo, hi).
+    pub fn node_rows(&self) -> impl Iterator<Item = NodeRow> + '_ {
+        self.grid_nodes().zip(&self.nodes).enumerate().map(
+            move |(k, ((torque_nm, speed_rad_s), &losses_w))| NodeRow {
+                speed_rad_s,
+                torque_nm,
+                losses_w,
+                envelope_nm: self.column_range[k / self.n_torque],
+            },
+        )
     }
 
     /// The node grid as rows (T, ω, P7 point or None where infeasible), for CSV output.

@@ -23,6 +23,7 @@ crate::items! {
 
 mod boundaries;
 mod loss_map;
+mod measured;
 mod min_loss;
 mod model;
 
@@ -32,7 +33,9 @@ pub use boundaries::{
 };
 pub use loss_map::{
     machine_of_map_inputs, map_file_checksum, map_inputs, LossMap, LossMapError, LossMapPoint,
-    MapFileError, SpeedColumn, MAP_FILE_HEADER, MAP_FILE_VERSION, MAX_BOUNDARY_ROWS, MAX_NODES,
+    MapFileError, MapOrigin, NodeRow, SpeedColumn, MAP_FILE_HEADER, MAP_FILE_VERSION,
+    MAX_BOUNDARY_ROWS, MAX_NODES,
 };
+pub use measured::{map_csv, MapError, MeasuredMap, COLUMNS as MAP_COLUMNS, RAD_S_PER_RPM};
 pub use min_loss::{min_loss, min_loss_near};
 pub use model::{efficiency, Infeasibility, Machine, OperatingPoint};

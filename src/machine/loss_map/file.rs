@@ -143,8 +143,14 @@ impl Reader<'_> {
 }
 
 impl LossMap {
-    /// The map as bytes (see the module documentation).
+    /// The map as bytes (see the module documentation). An IPM's map only: the header
+    /// names the machine a map was built from, which a measured map has not.
     pub fn to_bytes(&self) -> Vec<u8> {
+        assert_eq!(
+            self.origin,
+            super::MapOrigin::Ipm,
+            "a measured map travels as its CSV file, not as loss-map bytes"
+        );
         let mut out = Vec::with_capacity(HEADER + self.memory_bytes() + 8);
         out.extend_from_slice(MAGIC);
         out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
@@ -241,6 +247,7 @@ impl LossMap {
             .collect();
         let map = Self {
             machine,
+            origin: super::MapOrigin::Ipm,
             torque_step,
             speed_step,
             torque_min,
