@@ -1,0 +1,426 @@
+"""RegenBlend's archives in two co-simulation engines from PyPI: libcosim (DNV's Open
+Simulation Platform, `libcosimpy` 0.0.6 = libcosim 0.11.2, FMI 2.0) and Ecos (`ecospy` 0.7.2,
+FMI 2.0 and 3.0), each test skipping only where the engine's package cannot be imported.
+
+- Same numbers: RegenBlend.fmu in both, RegenBlend-fmi3.fmu in Ecos, over the UDDS at 0.1 s
+  with the inputs FMPy gets (the 1 Hz demand of `regenblend demand`, interpolated linearly
+  to every communication point; each engine holds sample k over step k, FMPy sets the same
+  sample before its step k): every Real output equals FMPy's to 1e-9 of the variable's
+  largest magnitude, as fmusim's does in test_importers.py (not to the bit: FMPy applies
+  its interpolated inputs at its own times, so the samples can differ in the last bits).
+- The limitations of each engine docs/simulators.md lists, each pinned by what the engine
+  does today, so that the test fails the day it changes: what aborts the process runs in a
+  child Python (engines.run_child).
+- The closed loop: RegenBlendVehicle.ssp (for libcosim a copy without its Enumeration
+  connectors) over the UDDS at 0.1 s, Wh/mile pinned; both engines pass outputs after every
+  FMU has stepped (Jacobi), so RegenBlend's torque reaches the vehicle one step late, where
+  `regenblend_system`'s master passes it within the step (236.85 Wh/mile).
+"""
+
+import re
+import sys
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+from lxml import etree
+
+import engines as E
+import importers as I
+from conftest import CLI, ROOT
+from test_importers import assert_same_numbers, fmpy_run, real_outputs
+
+sys.path.insert(0, str(ROOT / "python"))
+from regenblend_fmu.units import wh_per_mile  # noqa: E402
+
+FMU_DIR = ROOT / "target" / "fmu"
+REGENBLEND = {"fmi2": FMU_DIR / "RegenBlend.fmu", "fmi3": FMU_DIR / "RegenBlend-fmi3.fmu"}
+VEHICLE = FMU_DIR / "RegenBlendVehicle.fmu"
+SSP = FMU_DIR / "RegenBlendVehicle.ssp"
+STEP_S = 0.1
+UDDS_S = 1369.0  # SystemStructure.ssd's DefaultExperiment stopTime
+# The outputs the vehicle and the energy figure use (every Real output is compared).
+OUTPUTS = ["machine.torque", "friction.torque_at_wheels", "battery.current", "energy.battery"]
+# Wh/mile of the closed loop over the UDDS at 0.1 s, as measured (see the module doc).
+WH_PER_MILE = {"libcosim": 233.93677293762318, "ecos": 233.93676361048966}
+MASTER_WH_PER_MILE = 236.85
+MASS = "Vehicle.vehicle.mass"
+
+
+def archive(path):
+    assert path.is_file(), f"{path} is missing: run `cargo build --release` first"
+    return path
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _engine_temporary_directory(tmp_path_factory):
+    """The engines' temporary directory (TMPDIR, which both read through
+    std::filesystem::temp_directory_path or Boost's) is one of pytest's for this module, its
+    children included: Ecos leaves a folder per SSP it loads, libcosim one per abort."""
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setenv("TMPDIR", str(tmp_path_factory.mktemp("engine-tmp")))
+        yield
+
+
+@pytest.fixture(scope="module")
+def libcosim():
+    return E.import_libcosim()
+
+
+@pytest.fixture(scope="module")
+def ecos():
+    return E.import_ecos()
+
+
+@pytest.fixture(scope="module")
+def demand_inputs(tmp_path_factory):
+    """RegenBlend's inputs over the UDDS: `regenblend demand --inputs` (1 Hz, the FMU's
+    input names), interpolated linearly to every communication point, as columns."""
+    assert CLI.is_file(), f"{CLI} is missing: run `cargo build --release` first"
+    tmp = tmp_path_factory.mktemp("demand")
+    status, log = I.run([CLI, "demand", "--schedule", "udds", "--inputs", tmp / "udds.csv"])
+    assert status == 0, log
+    d = I.read_csv(tmp / "udds.csv")
+    t = np.round(np.arange(0.0, d["time"][-1] + STEP_S / 2, STEP_S), 10)
+    return {"time": t, **{n: np.interp(t, d["time"], d[n])
+                          for n in ("speed", "brake_demand", "drive_demand")}}
+
+
+@pytest.fixture(scope="module")
+def enum_free_ssp(tmp_path_factory):
+    """RegenBlendVehicle.ssp without the Enumeration connectors of its SSDs (libcosim aborts
+    on them; none is connected)."""
+    ssp = archive(SSP)
+    return E.copy_ssp(ssp, tmp_path_factory.mktemp("ssp") / "enum-free.ssp",
+                      edit={n: E.drop_enumeration_connectors for n in E.ssd_names(ssp)})
+
+
+def enumerations(fmu):
+    """The names of an FMU's Enumeration variables."""
+    return [v.name for v in read_model_description(str(fmu)).modelVariables
+            if v.type == "Enumeration"]
+
+
+def compare_with_fmpy(run, fmu, columns, what):
+    """An engine's run (after each step) against FMPy's of the same inputs (its first row is
+    the start, before any step)."""
+    names = real_outputs(fmu)
+    assert set(OUTPUTS) <= set(names)
+    fmpy = fmpy_run(fmu, "cs", columns["time"][-1], STEP_S, columns, names)
+    after_steps = {n: fmpy[n][1:] for n in ["time", *names]}
+    assert_same_numbers({n: np.asarray(v) for n, v in run.items()}, after_steps, names, what)
+
+
+# ---------------------------------------------------------------- open loop: FMPy's numbers
+
+
+def test_libcosim_gives_fmpys_numbers_for_regenblend_fmi2(libcosim, demand_inputs):
+    fmu = archive(REGENBLEND["fmi2"])
+    run = E.libcosim_open_loop(fmu, demand_inputs, STEP_S, real_outputs(fmu))
+    compare_with_fmpy(run, fmu, demand_inputs, "libcosim")
+
+
+@pytest.mark.parametrize("standard", list(REGENBLEND))
+def test_ecos_gives_fmpys_numbers_for_regenblend(ecos, standard, demand_inputs):
+    """Ecos' time is the sum of its steps (fixed_step_algorithm.cpp, `currentTime +
+    stepSize_`): 1.6e-10 s off k * 0.1 at the end of the UDDS, within the 1e-9 s the time
+    column is compared to; the FMU's outputs do not depend on it."""
+    fmu = archive(REGENBLEND[standard])
+    run = E.ecos_open_loop(fmu, demand_inputs, STEP_S, real_outputs(fmu))
+    compare_with_fmpy(run, fmu, demand_inputs, f"Ecos {standard}")
+
+
+# ---------------------------------------------------------------- libcosim's limitations
+
+LIBCOSIM_SSP = """from libcosimpy.CosimExecution import CosimExecution
+execution = CosimExecution.from_ssp_file({ssp!r}{step})
+print("created", flush=True)
+"""
+
+
+def test_libcosim_aborts_on_the_ssps_enumeration_connectors(libcosim, tmp_path):
+    """ssp_parser.cpp:41-42 (libcosim 0.11.2): a Connector typed ssc:Enumeration is a
+    COSIM_PANIC, which aborts the process; the abort runs no destructor, so the archive's
+    extraction (`libcosim_*` in the temporary directory) is left behind."""
+    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(archive(SSP)), step=", 100_000_000"),
+                              env={"TMPDIR": str(tmp_path)})
+    assert status == -6, (status, log)  # SIGABRT
+    assert "ssp_parser.cpp:42: Internal error: Don't know how to handle Enumeration type!" \
+        in log, log
+    assert "terminate called without an active exception" in log, log
+    assert "created" not in log
+    left = [p for p in tmp_path.iterdir() if p.name.startswith("libcosim_")]
+    assert [p for p in left if (p / "SystemStructure.ssd").is_file()], left
+
+
+def test_libcosim_segfaults_on_the_ssp_without_an_explicit_step_size(libcosim, enum_free_ssp):
+    """Without a step size libcosimpy calls cosim_ssp_execution_create (libcosimc
+    cosim.cpp:358-360), which hands libcosim the SSD's algorithm: none, as only an
+    `com.opensimulationplatform` FixedStepAlgorithm annotation gives one (ssp_parser.cpp:
+    116-121), so execution.cpp:36 calls `setup` through a null pointer."""
+    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(enum_free_ssp), step=""))
+    assert status == -11, (status, log)  # SIGSEGV
+    assert "created" not in log
+    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(enum_free_ssp),
+                                                  step=", 100_000_000"))
+    assert status == 0 and "created" in log, log
+
+
+LIBCOSIM_FMU = """from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+from libcosimpy.CosimSlave import CosimLocalSlave
+log_output_level(CosimLogLevel.WARNING)
+execution = CosimExecution.from_step_size(100_000_000)
+print("index", execution.add_local_slave(CosimLocalSlave({fmu!r}, "fmu")), flush=True)
+"""
+LIBCOSIM_DROPS = re.compile(r"FMI 2\.0 Enumeration variable type not supported, variable "
+                            r"with name (\S+) will be ignored")
+
+
+@pytest.mark.parametrize("fmu,count", [(REGENBLEND["fmi2"], 12), (VEHICLE, 3)])
+def test_libcosim_drops_every_enumeration_variable(libcosim, fmu, count):
+    """fmi/v2/fmu.cpp:84 (libcosim 0.11.2): an FMI 2.0 Enumeration is left out of the
+    model's variables, logged once each; `strategy` is not among them, so it can be neither
+    set nor observed (a set through its value reference fails). Its FMI Library also logs
+    an error for `time` (at each of its two parses of modelDescription.xml), which as the
+    independent variable must have no start (FMI 2.0, 2.2.7), and loads the FMU all the
+    same."""
+    fmu = archive(fmu)
+    status, log = E.run_child(LIBCOSIM_FMU.format(fmu=str(fmu)))
+    assert status == 0 and "index 0" in log, log
+    dropped = LIBCOSIM_DROPS.findall(log)
+    assert sorted(dropped) == sorted(enumerations(fmu)) and len(dropped) == count, log
+    assert log.count("[error]   [FMI Library: FMI2XML] Start attribute is required for this "
+                     "causality, variability and initial combination") == 2, log
+    CosimExecution, CosimLocalSlave, _, _, _ = libcosim
+    execution = CosimExecution.from_step_size(100_000_000)
+    index = execution.add_local_slave(CosimLocalSlave(str(fmu), "fmu"))
+    names = E.libcosim_variables(execution, index)
+    md = read_model_description(str(fmu))
+    assert set(names) == {v.name for v in md.modelVariables if v.type != "Enumeration"}
+    if fmu == REGENBLEND["fmi2"]:
+        strategy = next(v for v in md.modelVariables if v.name == "strategy")
+        assert "strategy" not in names
+        assert not execution.integer_initial_value(index, strategy.valueReference, 1)
+
+
+def test_libcosim_stops_on_an_fmus_error_status(libcosim, enum_free_ssp):
+    """The control group of Ecos' test below: the FMU's fmi2Error for a negative speed
+    stops libcosim's step (the execution goes to its ERROR state, with the FMU's message)."""
+    CosimExecution, _, _, CosimManipulator, _ = libcosim
+    execution = CosimExecution.from_ssp_file(str(enum_free_ssp), step_size=100_000_000)
+    manipulator = CosimManipulator.create_override()
+    assert execution.add_manipulator(manipulator)
+    index = execution.slave_index_from_instance_name("RegenBlend")
+    speed = E.libcosim_variables(execution, index)["speed"][0]
+    assert execution.step()
+    assert manipulator.slave_real_values(index, [speed], [-5.0])
+    assert not execution.step()
+    from libcosimpy.CosimEnums import CosimExecutionState
+    from libcosimpy._internal import get_last_error_message
+    assert execution.status().state == CosimExecutionState.ERROR.value
+    assert "speed = -5 m/s rejected" in get_last_error_message()
+
+
+# ---------------------------------------------------------------- Ecos' limitations
+
+ECOS_FMU = """import ecospy
+structure = ecospy.EcosSimulationStructure()
+structure.add_model("fmu", {fmu!r})
+with ecospy.EcosSimulation(structure=structure, step_size=0.1) as sim:
+    sim.init()
+"""
+ECOS_DROPS = re.compile(r"\[warning\] Variable named '(\S+)' is of unsupported type, skipping\.")
+
+
+@pytest.mark.parametrize("standard", list(REGENBLEND))
+def test_ecos_drops_every_enumeration_variable(ecos, standard):
+    """FMI 3.0: fmi3_model_description.cpp:73-74 and :165, each Enumeration left out with a
+    warning (`Variable named 'machine.region' is of unsupported type, skipping.`); FMI 2.0:
+    fmi2_model_description.cpp:35-36, left out without a word. `strategy` can be neither
+    read nor set."""
+    fmu = archive(REGENBLEND[standard])
+    status, log = E.run_child(ECOS_FMU.format(fmu=str(fmu)))
+    assert status == 0, log
+    dropped = ECOS_DROPS.findall(log)
+    if standard == "fmi3":
+        assert sorted(dropped) == sorted(enumerations(fmu)) and len(dropped) == 12, log
+        assert "Variable named 'machine.region' is of unsupported type, skipping." in log
+    else:
+        assert dropped == [], log
+    structure = ecos.EcosSimulationStructure()
+    structure.add_model("fmu", str(fmu))
+    with ecos.EcosSimulation(structure=structure, step_size=STEP_S) as sim:
+        assert sim.init()
+        with pytest.raises(Exception, match="No int property fmu::strategy found!"):
+            sim.get_integer("fmu::strategy")
+        with pytest.raises(Exception, match="No int property fmu::strategy found!"):
+            sim.set_integer("fmu::strategy", 1)
+    structure.free()
+
+
+ECOS_ERROR = """import ecospy
+ecospy.EcosLib.set_log_level("debug")
+structure = ecospy.EcosSimulationStructure()
+structure.add_model("fmu", {fmu!r})
+with ecospy.EcosSimulation(structure=structure, step_size=0.1) as sim:
+    sim.init()
+    sim.set_real("fmu::speed", -5.0)
+    print("time", sim.step(2), flush=True)
+    print("time", sim.step(1), flush=True)
+"""
+
+
+def test_ecos_ignores_an_fmus_error_status(ecos):
+    """fmi_model_instance.hpp:142-145 (and the sets and gets above it) drop the bool each
+    fmi2_slave call returns (fmi2_slave.cpp: `status == fmi2OK`): the FMU's fmi2Error for a
+    negative speed is logged (at debug level, fmi2_slave.cpp:38) and the run goes on."""
+    status, log = E.run_child(ECOS_ERROR.format(fmu=str(archive(REGENBLEND["fmi2"]))))
+    assert status == 0, log
+    assert re.search(r"fmi2Error fmi2SetReal: speed = -5 m/s rejected", log), log
+    assert re.findall(r"^time (\S+)$", log, re.M) == ["0.2", "0.30000000000000004"], log
+
+
+ECOS_SSP_TEMP = """import os, ecospy
+with ecospy.EcosSimulation(ssp_path={ssp!r}, step_size=0.1) as sim:
+    sim.init()
+    sim.step(10)
+    sim.terminate()
+print("left", sorted(os.listdir({tmp!r})), flush=True)
+"""
+
+
+def test_ecos_leaves_its_ssp_folder_in_the_temporary_directory(ecos, tmp_path):
+    """The archive is extracted into `ecos_ssp_<uuid>` (ssp.cpp:256, util/temp_dir.hpp:19),
+    which temp_dir's destructor would remove; but load_ssp (ssp_loader.cpp:99-105) returns
+    the ssp_based_simulation_structure that owns it as a `unique_ptr<simulation_structure>`
+    and simulation_structure has no virtual destructor (simulation_structure.hpp:30-84), so
+    the folder outlives the simulation and the process. The FMUs' folders are removed."""
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    status, log = E.run_child(ECOS_SSP_TEMP.format(ssp=str(archive(SSP)), tmp=str(tmp)),
+                              env={"TMPDIR": str(tmp)})
+    assert status == 0, log
+    left = sorted(p.name for p in tmp.iterdir())
+    assert len(left) == 1 and left[0].startswith("ecos_ssp_"), left
+    assert f"left {left!r}" in log, log
+    assert sorted(p.name for p in (tmp / left[0]).glob("*.ssd")) == E.ssd_names(SSP)
+
+
+# ---------------------------------------------------------------- both: what of the SSP is read
+
+
+def with_masses(mass):
+    """An SSV edit: every `vehicle.mass` of TableI.ssv set to `mass`."""
+    def edit(root):
+        for p in root.iterfind(".//ssv:Parameter", E.NS):
+            if p.get("name").endswith(".vehicle.mass"):
+                p.find("ssv:Real", E.NS).set("value", repr(mass))
+    return edit
+
+
+def with_component_mass(mass):
+    """An SSD edit: the Vehicle component given its own ParameterBinding, a set named
+    `control` binding vehicle.mass to `mass` (the SSP's other level, the control group)."""
+    def edit(root):
+        vehicle = root.find(".//ssd:Component[@name='Vehicle']", E.NS)
+        ssd, ssv = "{%s}" % E.NS["ssd"], "{%s}" % E.NS["ssv"]
+        bindings = etree.Element(ssd + "ParameterBindings")
+        values = etree.SubElement(etree.SubElement(bindings, ssd + "ParameterBinding"),
+                                  ssd + "ParameterValues")
+        pset = etree.SubElement(values, ssv + "ParameterSet", version="1.0", name="control")
+        p = etree.SubElement(etree.SubElement(pset, ssv + "Parameters"), ssv + "Parameter",
+                             name="vehicle.mass")
+        etree.SubElement(p, ssv + "Real", value=repr(mass))
+        vehicle.find("ssd:Connectors", E.NS).addnext(bindings)
+    return edit
+
+
+def read_mass(engine, ssp):
+    """Vehicle.vehicle.mass as the engine has it after one step (Ecos: with the `control`
+    set applied when the SSD has one)."""
+    if engine == "libcosim":
+        return E.libcosim_ssp(ssp, STEP_S, STEP_S, [MASS])[MASS]
+    with zipfile.ZipFile(ssp) as z:
+        control = b'name="control"' in z.read("SystemStructure.ssd")
+    return E.ecos_ssp(ssp, STEP_S, STEP_S, [MASS], "control" if control else None)[MASS]
+
+
+@pytest.mark.parametrize("engine", ["libcosim", "ecos"])
+def test_neither_engine_reads_the_system_level_parameter_bindings(engine, request,
+                                                                  enum_free_ssp, tmp_path):
+    """The SSP binds resources/TableI.ssv (and the schedule) at its System level; both
+    engines read ParameterBindings of Components only (libcosim ssp_parser.cpp:153, the
+    System's children read at 131-204; Ecos ssp.cpp:151, parse_system 218-231). A vehicle
+    mass of 2000 kg in the SSV leaves the FMU's start, 1653.8 kg; the control group, the
+    same value bound at the Vehicle component, is applied (libcosim: the component's first
+    set by default, ssp_loader.cpp:109-114; Ecos: when `init` names the set)."""
+    request.getfixturevalue(engine)
+    start = next(v.start for v in read_model_description(str(VEHICLE)).modelVariables
+                 if v.name == "vehicle.mass")
+    assert float(start) == 1653.8
+    base = enum_free_ssp if engine == "libcosim" else archive(SSP)
+    assert read_mass(engine, base) == 1653.8
+    ssv = E.copy_ssp(base, tmp_path / "ssv.ssp",
+                     edit={"resources/TableI.ssv": with_masses(2000.0)})
+    assert read_mass(engine, ssv) == 1653.8
+    component = E.copy_ssp(base, tmp_path / "component.ssp",
+                           edit={"SystemStructure.ssd": with_component_mass(2000.0)})
+    assert read_mass(engine, component) == 2000.0
+
+
+def test_libcosim_opens_only_systemstructure_ssd_of_an_archive(libcosim, enum_free_ssp,
+                                                               tmp_path):
+    """ssp_loader.cpp:75-86: an .ssp is extracted and `SystemStructure.ssd` opened (the C++
+    loader's set_ssd_file_name is not in libcosimc's API); an archive without it is refused.
+    A variant can be opened by the path of its .ssd in an extracted folder, but what makes
+    it the variant, its System-level binding of the schedule, is not applied (see above):
+    us06.ssd drives the UDDS, the FMU's start."""
+    names = E.ssd_names(enum_free_ssp)
+    assert "us06.ssd" in names and "SystemStructure.ssd" in names
+    without = E.copy_ssp(enum_free_ssp, tmp_path / "without.ssp", drop=["SystemStructure.ssd"])
+    CosimExecution = libcosim[0]
+    with pytest.raises(AssertionError, match="Unable to create execution from path"):
+        CosimExecution.from_ssp_file(str(without), step_size=100_000_000)
+    folder = tmp_path / "extracted"
+    with zipfile.ZipFile(enum_free_ssp) as z:
+        z.extractall(folder)
+    record = ["Vehicle.distance", "Vehicle.reference_distance"]
+    us06 = E.libcosim_ssp(folder / "us06.ssd", STEP_S, 100.0, record)
+    default = E.libcosim_ssp(folder / "SystemStructure.ssd", STEP_S, 100.0, record)
+    assert us06 == default and us06["Vehicle.distance"] > 0
+
+
+def test_ecos_opens_only_systemstructure_ssd(ecos, tmp_path):
+    """ssp.cpp:249-268: a folder's or an archive's `SystemStructure.ssd`, nothing else (a
+    path to another .ssd is taken for an archive); the API has no SSD name."""
+    without = E.copy_ssp(archive(SSP), tmp_path / "without.ssp", drop=["SystemStructure.ssd"])
+    with pytest.raises(Exception, match=r"Unable to parse '.*/SystemStructure\.ssd'"):
+        ecos.EcosSimulation(ssp_path=str(without), step_size=STEP_S)
+    folder = tmp_path / "extracted"
+    with zipfile.ZipFile(SSP) as z:
+        z.extractall(folder)
+    with pytest.raises(Exception, match="Failed to unzip contents"):
+        ecos.EcosSimulation(ssp_path=str(folder / "us06.ssd"), step_size=STEP_S)
+
+
+# ---------------------------------------------------------------- the closed loop
+
+
+@pytest.mark.parametrize("engine", ["libcosim", "ecos"])
+def test_the_closed_loop_wh_per_mile_in_each_engine(engine, request, enum_free_ssp):
+    """The SSP over the UDDS at 0.1 s (libcosim: the Enumeration-free copy, the same
+    system): Wh/mile as measured today, 233.94 in both (they differ by 4e-8 relative: Ecos'
+    time is the sum of its steps, libcosim's whole nanoseconds), 2.9 below
+    `regenblend_system`'s 236.85, whose master passes RegenBlend's torque within the step."""
+    request.getfixturevalue(engine)
+    record = ["RegenBlend.energy.battery", "Vehicle.distance"]
+    if engine == "libcosim":
+        end = E.libcosim_ssp(enum_free_ssp, STEP_S, UDDS_S, record)
+    else:
+        end = E.ecos_ssp(archive(SSP), STEP_S, UDDS_S, record)
+    figure = wh_per_mile(end["RegenBlend.energy.battery"], end["Vehicle.distance"])
+    assert figure == pytest.approx(WH_PER_MILE[engine], rel=1e-9), figure
+    assert round(figure, 2) == 233.94
+    assert MASTER_WH_PER_MILE - figure == pytest.approx(2.91, abs=0.01)
