@@ -8,6 +8,7 @@
 pub mod axle;
 pub mod blend;
 pub mod bound;
+pub mod car;
 pub mod cosim;
 pub mod items;
 pub mod machine;

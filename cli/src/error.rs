@@ -16,6 +16,8 @@ use std::path::PathBuf;
 pub enum CliError {
     /// A parameter file that could not be read or used.
     Params(ParamError),
+    /// A car file that could not be read or used (file, line, key and value named).
+    Car(regenblend::car::CarError),
     /// A parameter set the command derived that breaks its bounds (the sweep's cases).
     Problems(Problems),
     /// A schedule that could not be read.
@@ -50,6 +52,7 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             CliError::Params(e) => write!(f, "{e}"),
+            CliError::Car(e) => write!(f, "{e}"),
             CliError::Problems(e) => write!(f, "{e}"),
             CliError::Schedule(e) => write!(f, "{e}"),
             CliError::CoSim(e) => write!(f, "{e}"),
@@ -69,6 +72,7 @@ impl std::error::Error for CliError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match self {
             CliError::Params(e) => Some(e),
+            CliError::Car(e) => Some(e),
             CliError::Problems(e) => Some(e),
             CliError::Schedule(e) => Some(e),
             CliError::CoSim(e) => Some(e),
@@ -95,6 +99,7 @@ macro_rules! from {
 
 from!(
     Params(ParamError),
+    Car(regenblend::car::CarError),
     Problems(Problems),
     Schedule(ScheduleError),
     CoSim(CoSimError),

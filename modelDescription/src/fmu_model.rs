@@ -32,6 +32,11 @@ impl DerefMut for RegenBlend {
 
 pub use crate::parameter_file::PARAMETER_FILE;
 
+/// The measured machine map a parameterised FMU ships in `resources/` when its machine is
+/// one (`regenblend fmu` of a car whose `[machine]` is a `map`): its presence makes the
+/// machine that map, the dq parameters then unused (the modelDescription says so).
+pub const MACHINE_MAP_FILE: &str = "machine_map.csv";
+
 /// Why the RegenBlend model refused something (logged by the layer as is).
 #[derive(Debug)]
 pub enum ModelError {
@@ -51,6 +56,8 @@ pub enum ModelError {
     Construct { path: PathBuf, error: CoSimError },
     /// The shipped tables could not be read.
     Tables(PreloadError),
+    /// The shipped measured machine map could not be read.
+    Map(regenblend::machine::MapError),
     /// The parameters set do not meet their rules.
     Parameters(Problems),
     /// The model refused a preparation, a step or a state.
@@ -81,6 +88,7 @@ impl fmt::Display for ModelError {
                 write!(f, "parameter file {}: {error}", path.display())
             }
             ModelError::Tables(e) => write!(f, "{e}"),
+            ModelError::Map(e) => write!(f, "{e}"),
             ModelError::Parameters(e) => write!(f, "{e}"),
             ModelError::CoSim(e) => write!(f, "{e}"),
         }
@@ -152,7 +160,14 @@ impl FmuModel for RegenBlend {
         if !missing.is_empty() {
             return Err(ModelError::MissingParameters { path, missing });
         }
-        let cosim = CoSim::new(params).map_err(|error| ModelError::Construct {
+        let map_path = dir.join(MACHINE_MAP_FILE);
+        let map = if map_path.is_file() {
+            let map = regenblend::machine::MeasuredMap::read(&map_path).map_err(ModelError::Map)?;
+            Some(std::sync::Arc::new(map))
+        } else {
+            None
+        };
+        let cosim = CoSim::with_map(params, map).map_err(|error| ModelError::Construct {
             path: path.clone(),
             error,
         })?;

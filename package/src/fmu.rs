@@ -41,13 +41,41 @@ pub fn files_for(
     params: &CoSimParams,
     version: Version,
 ) -> Result<Vec<(String, Vec<u8>)>, PackageError> {
+    files_with_map(params, version, None)
+}
+
+/// [`files_for`] of a machine that is a measured map: `map` is (its file's name, its
+/// bytes), shipped verbatim as `resources/machine_map.csv` (which the FMU reads at
+/// instantiation, `model_description::fmu_model::MACHINE_MAP_FILE`) in place of a loss
+/// map of the dq parameters, and the modelDescription's description names it.
+pub fn files_with_map(
+    params: &CoSimParams,
+    version: Version,
+    map: Option<(&str, &[u8])>,
+) -> Result<Vec<(String, Vec<u8>)>, PackageError> {
     let model = RegenBlend(CoSim::new(*params).map_err(PackageError::Parameters)?);
-    let xml = match version {
+    let mut xml = match version {
         Version::Fmi2 => fmi_layer::xml::document(&INFO, &model, model_description::guid()),
         Version::Fmi3 => {
             fmi_layer::xml3::document(&INFO, &model, model_description::instantiation_token())
         }
     };
+    if let Some((name, _)) = map {
+        // The model's description (the first description attribute, the root element's)
+        // says which machine it holds.
+        let at = xml
+            .find("description=\"")
+            .expect("the root has a description")
+            + 13;
+        let note = format!(
+            "Machine: the measured map {} (resources/{}); the machine.* dq parameters are \
+             not used, and without a copper/iron split in the map machine.copper_loss holds \
+             the whole machine loss and machine.iron_loss is 0. ",
+            quick_xml::escape::escape(name),
+            model_description::fmu_model::MACHINE_MAP_FILE
+        );
+        xml.insert_str(at, &note);
+    }
     let toml = params_toml(params).map_err(PackageError::Parameters)?;
     let mut files = vec![
         ("modelDescription.xml".to_string(), xml.into_bytes()),
@@ -57,7 +85,10 @@ pub fn files_for(
         ),
         (format!("resources/{PARAMETER_FILE}"), toml.into_bytes()),
     ];
-    if params.loss_model == regenblend::cosim::LossModel::Table {
+    if let Some((_, bytes)) = map {
+        let name = model_description::fmu_model::MACHINE_MAP_FILE;
+        files.push((format!("resources/{name}"), bytes.to_vec()));
+    } else if params.loss_model == regenblend::cosim::LossModel::Table {
         let map = params.loss_map().map_err(PackageError::LossMap)?;
         let name = regenblend::blend::cache::SHIPPED_MAP_FILE;
         files.push((

@@ -345,6 +345,52 @@ fn intervals(
     out
 }
 
+/// P1–P6 of a loss map (an IPM's or a measured one) at `n` speeds evenly spaced from 0 to
+/// its top speed, from its torque limits and interpolated bus current (as the blender's
+/// boundary table reads them); each region's speed interval is where the sampled speeds
+/// show it, to the sample spacing.
+pub fn map_boundary_curves(map: &super::LossMap, n: usize) -> BoundaryCurves {
+    let w_max = map.max_speed_rad_s();
+    let n = n.max(2);
+    let current = |t: f64, w: f64| map.lookup(t, w).map_or(f64::INFINITY, |p| p.bus_current_a);
+    let rows: Vec<SpeedBoundaries> = (0..n)
+        .map(|k| {
+            let w = w_max * k as f64 / (n - 1) as f64;
+            boundaries_from(w, map.torque_range(w), |t| current(t, w))
+        })
+        .collect();
+    let sampled = |pred: &dyn Fn(&SpeedBoundaries) -> bool| {
+        let mut out = Vec::new();
+        let mut start: Option<f64> = None;
+        for (k, b) in rows.iter().enumerate() {
+            match (pred(b), start) {
+                (true, None) => start = Some(b.speed_rad_s),
+                (false, Some(s)) => {
+                    out.push((s, rows[k - 1].speed_rad_s));
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        if let Some(s) = start {
+            out.push((s, w_max));
+        }
+        out
+    };
+    let low = |b: &SpeedBoundaries| match (b.p2_min_braking_nm, b.p4_min_regen_nm) {
+        (Some(_), None) => b.speed_rad_s > 0.0,
+        (Some(p2), Some(p4)) => p4 > p2 + TORQUE_TOL_NM && current(p2, b.speed_rad_s) > 0.0,
+        _ => false,
+    };
+    BoundaryCurves {
+        regenerative_speeds: sampled(&|b| b.p6_bus_current_a.is_some_and(|i| i < 0.0)),
+        low_speed_nonregen_speeds: sampled(&low),
+        high_speed_nonregen_speeds: sampled(&high_speed_nonregen),
+        rows: rows.clone(),
+        max_speed_rad_s: w_max,
+    }
+}
+
 /// P1–P6 at `n` speeds evenly spaced from 0 to the maximum feasible speed.
 pub fn boundary_curves(m: &Machine, n: usize) -> BoundaryCurves {
     let w_max = max_speed(m);

@@ -28,8 +28,9 @@ mod min_loss;
 mod model;
 
 pub use boundaries::{
-    boundaries_at, boundaries_from, boundaries_in_range, boundary_curves, classify, max_speed,
-    speed_is_feasible, torque_range, torque_range_near, BoundaryCurves, SpeedBoundaries,
+    boundaries_at, boundaries_from, boundaries_in_range, boundary_curves, classify,
+    map_boundary_curves, max_speed, speed_is_feasible, torque_range, torque_range_near,
+    BoundaryCurves, SpeedBoundaries,
 };
 pub use loss_map::{
     machine_of_map_inputs, map_file_checksum, map_inputs, LossMap, LossMapError, LossMapPoint,

@@ -3,16 +3,27 @@
 use super::io::{make_dir, opt, write};
 use crate::error::CliError;
 use crate::plot::{xy_chart, Series};
-use regenblend::machine::{boundary_curves, BoundaryCurves, Machine, SpeedBoundaries};
-use regenblend::params::Params;
+use regenblend::car::Car;
+use regenblend::machine::{
+    boundary_curves, map_boundary_curves, BoundaryCurves, Machine, SpeedBoundaries,
+};
 use std::path::Path;
 use std::time::Instant;
 
-pub fn boundaries(params: &Params, speeds: usize, out: &Path) -> Result<(), CliError> {
+/// P1–P6 of the car's machine: solved exactly for an IPM, read off the map for a measured
+/// one.
+pub fn curves_of(car: &Car, speeds: usize) -> BoundaryCurves {
+    let p = &car.params;
+    match car.map() {
+        Some(map) => map_boundary_curves(&map.loss_map(&p.battery, None), speeds),
+        None => boundary_curves(&Machine::new(p.machine, p.battery), speeds),
+    }
+}
+
+pub fn boundaries(car: &Car, speeds: usize, out: &Path) -> Result<(), CliError> {
     make_dir(out)?;
-    let m = Machine::new(params.machine, params.battery);
     let t0 = Instant::now();
-    let curves = boundary_curves(&m, speeds);
+    let curves = curves_of(car, speeds);
     let elapsed = t0.elapsed();
     let rpm = 60.0 / (2.0 * std::f64::consts::PI);
     println!(
@@ -82,7 +93,7 @@ pub fn boundaries(params: &Params, speeds: usize, out: &Path) -> Result<(), CliE
     let svg = out.join("boundaries.svg");
     xy_chart(
         &svg,
-        "Operating region boundaries (seed 000 Fig. 2)",
+        &format!("{}: operating region boundaries (P1–P6)", car.name),
         "speed ω, rad/s",
         "torque T, N·m",
         &boundary_series(&curves),

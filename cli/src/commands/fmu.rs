@@ -10,30 +10,51 @@ use crate::error::{CliError, TemplateError};
 use fmi_layer::xml::value_text;
 use model_description::Version;
 use regenblend::cosim::CoSimParams;
-use regenblend::params::{self, Params};
+use regenblend::params;
 use regenblend_package::archive;
-use regenblend_package::fmu::files_for;
+use regenblend_package::fmu::files_with_map;
 use std::path::{Path, PathBuf};
 
-/// The parameter set of `path`: an FMU parameter file (the format of resources/params.toml,
-/// `ev.*` for Table I), or a Table I file as `regenblend params` writes it. Parameters the
-/// file leaves out take their defaults (the packed resources/params.toml lists them all).
-fn load(path: &Path) -> Result<CoSimParams, CliError> {
+/// The parameter set of `path` and, for a car whose machine is a measured map, that map
+/// (its file name and bytes, shipped verbatim). The file's shape says which it is, and only
+/// that format reads it (so its errors are its own): a file with an `[ev]` table is an FMU
+/// parameter file (the format of resources/params.toml), any other a car file
+/// (`regenblend::car`). Parameters the file leaves out take their defaults (the packed
+/// resources/params.toml lists them all).
+type MapBytes = Option<(String, Vec<u8>)>;
+
+fn load(path: &Path) -> Result<(CoSimParams, MapBytes), CliError> {
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
         path: path.to_path_buf(),
         source,
     })?;
     let name = path.display().to_string();
-    match params::from_str::<CoSimParams>(&text, &name) {
-        Ok(set) => Ok(set),
-        Err(fmu_error) => match params::from_str::<Params>(&text, &name) {
-            Ok(ev) => Ok(CoSimParams {
-                ev,
-                ..CoSimParams::default()
-            }),
-            Err(_) => Err(fmu_error.into()),
-        },
+    let fmu_file = text
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("ev"));
+    if fmu_file {
+        return Ok((params::from_str::<CoSimParams>(&text, &name)?, None));
     }
+    let car = regenblend::car::load(path)?;
+    let map = match &car.machine_map {
+        Some((file, _)) => {
+            let bytes = std::fs::read(file).map_err(|source| CliError::Io {
+                path: file.clone(),
+                source,
+            })?;
+            let shown = file.file_name().map_or_else(
+                || file.display().to_string(),
+                |n| n.to_string_lossy().into(),
+            );
+            Some((shown, bytes))
+        }
+        None => None,
+    };
+    let set = CoSimParams {
+        ev: car.params,
+        ..CoSimParams::default()
+    };
+    Ok((set, map))
 }
 
 /// "name = value" of every parameter whose start value differs from the default FMU's.
@@ -43,6 +64,7 @@ fn changed(set: &CoSimParams) -> Result<Vec<String>, CliError> {
     Ok(model_description::VARIABLES
         .iter()
         .filter(|v| v.param_path.is_some())
+        .filter(|v| !model_description::table::NOT_USED_INSIDE.contains(&v.name))
         .filter_map(|v| {
             let (a, b) = ((v.get)(&model), (v.get)(&default));
             (value_text(a) != value_text(b)).then(|| format!("{} = {}", v.name, value_text(a)))
@@ -70,7 +92,7 @@ pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
     let params_path = params_path.ok_or(CliError::MissingArgument(
         "regenblend fmu needs --params FILE",
     ))?;
-    let set = load(params_path)?;
+    let (set, map) = load(params_path)?;
     let changed = changed(&set)?;
     let template = template(from)?;
     let entries = archive::read(&template).map_err(|source| CliError::Io {
@@ -97,11 +119,17 @@ pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
         }
         .into());
     }
-    let written = files_for(&set, version)?;
-    let map = format!("resources/{}", regenblend::blend::cache::SHIPPED_MAP_FILE);
+    let map_ref = map.as_ref().map(|(n, b)| (n.as_str(), b.as_slice()));
+    let written = files_with_map(&set, version, map_ref)?;
+    let tables = format!("resources/{}", regenblend::blend::cache::SHIPPED_MAP_FILE);
+    let measured = format!(
+        "resources/{}",
+        model_description::fmu_model::MACHINE_MAP_FILE
+    );
     let mut files: Vec<(String, Vec<u8>)> = entries
         .into_iter()
-        .filter(|(name, _)| *name != map && !written.iter().any(|(w, _)| w == name))
+        .filter(|(name, _)| *name != tables && *name != measured)
+        .filter(|(name, _)| !written.iter().any(|(w, _)| w == name))
         .collect();
     files.extend(written);
     let bytes = archive::pack(&files)?;
@@ -115,10 +143,14 @@ pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
         changed.join(", ")
     };
     eprintln!(
-        "wrote {}: parameters from {} (differing from Table I: {list}); {attribute} {guid}, \
-         the binary's; the XML's start values and resources/params.toml are this one set",
+        "wrote {}: parameters from {} (those the FMU uses that differ from Table I: {list}){}; \
+         {attribute} {guid}, the binary's; the XML's start values and resources/params.toml \
+         are this one set",
         out.display(),
-        params_path.display()
+        params_path.display(),
+        map.as_ref().map_or(String::new(), |(n, _)| format!(
+            "; machine: the measured map {n}"
+        ))
     );
     Ok(())
 }

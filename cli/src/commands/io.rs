@@ -1,16 +1,14 @@
 //! Reading parameters and schedules, writing result files.
 
 use crate::error::CliError;
-use regenblend::params::{self, Params};
+use regenblend::car::{self, Car};
 use regenblend::schedule::{self, Schedule};
 use std::fs;
 use std::path::Path;
 
-pub fn load_params(path: Option<&Path>) -> Result<Params, CliError> {
-    match path {
-        Some(p) => Ok(params::load(p)?),
-        None => Ok(Params::default()),
-    }
+/// The car of `--params` (the Table I car without it).
+pub fn load_car(path: Option<&Path>) -> Result<Car, CliError> {
+    Ok(car::load_or_default(path)?)
 }
 
 pub fn write(path: &Path, text: &str) -> Result<(), CliError> {

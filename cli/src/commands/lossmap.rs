@@ -1,24 +1,23 @@
 //! `regenblend lossmap`: the P7 loss and efficiency maps (Fig. 3) and their interpolation error.
 
-use super::boundaries::boundary_series;
+use super::boundaries::{boundary_series, curves_of};
 use super::io::{make_dir, write};
 use crate::error::CliError;
 use crate::plot::heat_map;
-use regenblend::machine::{boundary_curves, min_loss, LossMap, Machine};
-use regenblend::params::Params;
+use regenblend::car::Car;
+use regenblend::machine::{map_csv, min_loss, LossMap, Machine};
 use std::path::Path;
 use std::time::Instant;
 
-pub fn lossmap(
-    params: &Params,
-    torque_step: f64,
-    speed_step: f64,
-    out: &Path,
-) -> Result<(), CliError> {
+pub fn lossmap(car: &Car, torque_step: f64, speed_step: f64, out: &Path) -> Result<(), CliError> {
     make_dir(out)?;
+    let params = &car.params;
     let m = Machine::new(params.machine, params.battery);
     let t0 = Instant::now();
-    let map = LossMap::build(&m, torque_step, speed_step)?;
+    let map = match car.map() {
+        Some(measured) => measured.loss_map(&params.battery, Some((torque_step, speed_step))),
+        None => LossMap::build(&m, torque_step, speed_step)?,
+    };
     let build = t0.elapsed();
     let (nt, nw) = map.shape();
     println!(
@@ -26,35 +25,25 @@ pub fn lossmap(
         build.as_secs_f64() * 1e3,
         map.memory_bytes() as f64 / 1e6
     );
-    let mut csv = String::from(
-        "torque_nm,speed_rad_s,bus_current_a,copper_loss_w,iron_loss_w,battery_loss_w,total_loss_w,electrical_power_w,mechanical_power_w,efficiency\n",
-    );
+    // The map in the measured-map format (regenblend::machine::MeasuredMap), which a car
+    // file's `[machine] map` reads back.
+    write(&out.join("lossmap.csv"), &map_csv(&map))?;
     let mut loss_cells = Vec::new();
     let mut eff_cells = Vec::new();
     for (t, w, p) in map.grid_points() {
         if let Some(p) = p {
             let loss = p.copper_loss_w + p.iron_loss_w + p.battery_loss_w;
-            csv.push_str(&format!(
-                "{t:.3},{w:.3},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6}\n",
-                p.bus_current_a,
-                p.copper_loss_w,
-                p.iron_loss_w,
-                p.battery_loss_w,
-                loss,
-                p.electrical_power_w,
-                p.mechanical_power_w,
-                p.efficiency()
-            ));
             loss_cells.push((w, t, loss / 1e3));
             eff_cells.push((w, t, p.efficiency()));
         }
     }
-    write(&out.join("lossmap.csv"), &csv)?;
-    // Interpolation error against exact P7 at cell centres (the worst place for bilinear).
+
+    // Interpolation error against exact P7 at cell centres (the worst place for bilinear);
+    // a measured map has no exact P7 to compare with.
     let (mut max_err, mut sum_err, mut n) = (0.0f64, 0.0, 0usize);
     let w_max = map.max_speed_rad_s();
     let mut w = 0.5 * speed_step;
-    while w < w_max {
+    while w < w_max && car.map().is_none() {
         if let Some((lo, hi)) = map.torque_range(w) {
             let mut t = (lo / torque_step).ceil() * torque_step + 0.5 * torque_step;
             while t < hi {
@@ -69,10 +58,12 @@ pub fn lossmap(
         }
         w += speed_step;
     }
-    println!(
+    if car.map().is_none() {
+        println!(
         "interpolation error |Δi_bus| against exact P7 at {n} cell centres: max {max_err:.4} A, mean {:.5} A",
         sum_err / n.max(1) as f64
     );
+    }
     let coarse = |cells: &[(f64, f64, f64)]| -> Vec<(f64, f64, f64)> {
         // Plot at most ~60k cells: keep every k-th torque and speed node.
         let stride_t = ((cells.len() as f64 / 60_000.0).sqrt().ceil() as usize).max(1);
@@ -86,24 +77,24 @@ pub fn lossmap(
             .collect()
     };
     let stride = ((loss_cells.len() as f64 / 60_000.0).sqrt().ceil()).max(1.0);
-    let curves = boundary_curves(&m, 100);
+    let curves = curves_of(car, 100);
     let overlay = boundary_series(&curves);
     for (file, title, cells) in [
         (
             "loss_map.svg",
-            "Minimum total loss, kW (seed 000 Fig. 3a)",
+            format!("{}: minimum total loss, kW", car.name),
             &loss_cells,
         ),
         (
             "efficiency_map.svg",
-            "Efficiency, eq (9) (seed 000 Fig. 3b)",
+            format!("{}: efficiency, eq (9)", car.name),
             &eff_cells,
         ),
     ] {
         let p = out.join(file);
         heat_map(
             &p,
-            title,
+            &title,
             "speed ω, rad/s",
             "torque T, N·m",
             &coarse(cells),

@@ -152,15 +152,24 @@ enum Command {
 /// `fmu`'s, which packs with the build's archive writer and reports text; `main` prints
 /// either.
 pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
-    // --params is Table I for every command but `fmu`, where it is the FMU's whole set.
-    let table_i = || io::load_params(cli.params.as_deref());
+    // --params is the car file (the Table I car without it).
+    let car = || io::load_car(cli.params.as_deref());
+    let table_i = || car().map(|c| c.params);
+    let no_map =
+        |what: &'static str| -> Result<regenblend::params::Params, crate::error::CliError> {
+            let c = car()?;
+            match c.machine_map {
+                Some(_) => Err(crate::error::CliError::MissingArgument(what)),
+                None => Ok(c.params),
+            }
+        };
     match cli.command {
-        Command::Boundaries { speeds, out } => boundaries::boundaries(&table_i()?, speeds, &out)?,
+        Command::Boundaries { speeds, out } => boundaries::boundaries(&car()?, speeds, &out)?,
         Command::Lossmap {
             torque_step,
             speed_step,
             out,
-        } => lossmap::lossmap(&table_i()?, torque_step, speed_step, &out)?,
+        } => lossmap::lossmap(&car()?, torque_step, speed_step, &out)?,
         Command::Study {
             loss_model,
             iv_reading,
@@ -176,7 +185,8 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 Some(p) => params::load(&p)?,
                 None => AxleParams::default(),
             };
-            let mut ev = table_i()?;
+            let car = car()?;
+            let mut ev = car.params;
             if let Some(f) = force_at_standstill {
                 ev.options.force_at_standstill = f;
             }
@@ -189,7 +199,7 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
                 axle,
                 ..CoSimParams::default()
             };
-            study::study_cmd(&model, json.as_deref(), !no_sensitivity, &out)?
+            study::study_cmd(&car, &model, json.as_deref(), !no_sensitivity, &out)?
         }
         Command::Demand {
             schedule,
@@ -208,7 +218,7 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             loss_model,
             out,
         } => sweep::sweep(
-            &table_i()?,
+            &no_map("regenblend sweep varies the IPM's gear and battery: a car with a measured machine map is not swept yet")?,
             &gear_ratios,
             &battery_resistances,
             threads,

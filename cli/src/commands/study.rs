@@ -1,14 +1,14 @@
 //! `regenblend study`: Table III beside the paper, the per-run details and the Fig. 4 plots.
 
-use super::boundaries::boundary_series;
+use super::boundaries::{boundary_series, curves_of};
 use super::io::{make_dir, write};
 use super::sensitivity::sensitivity_table;
 use crate::error::CliError;
 use crate::plot::{xy_chart, Series};
 use regenblend::blend::{BrakedAxle, Strategy};
+use regenblend::car::Car;
 use regenblend::cosim::{CoSim, CoSimParams};
 use regenblend::items::Items;
-use regenblend::machine::boundary_curves;
 use regenblend::schedule::{self, Schedule};
 use regenblend::study::{self, StudyRow};
 use regenblend::vehicle::demand_trace;
@@ -17,8 +17,10 @@ use std::time::Instant;
 
 const STUDY_SCHEDULES: [&str; 4] = ["udds", "ftp", "us06", "nycc"];
 
-/// Builds the co-simulation model once and drives every schedule × strategy through it.
+/// Builds the co-simulation model of `car` (its parameters `params`) once and drives every
+/// schedule × strategy through it.
 pub fn study_cmd(
+    car: &Car,
     params: &CoSimParams,
     json: Option<&Path>,
     sensitivity: bool,
@@ -26,7 +28,8 @@ pub fn study_cmd(
 ) -> Result<(), CliError> {
     make_dir(out)?;
     let t0 = Instant::now();
-    let model = CoSim::prepared(*params)?;
+    let mut model = CoSim::with_map(*params, car.map().cloned())?;
+    model.prepare()?;
     let build = t0.elapsed();
     let schedules: Vec<Schedule> = STUDY_SCHEDULES
         .iter()
@@ -40,9 +43,13 @@ pub fn study_cmd(
         BrakedAxle::AllWheels => String::new(),
         BrakedAxle::RearAxle => format!(", rear axle, friction {:?}", params.friction_mode),
     };
+    let machine = match car.machine_map.as_ref() {
+        Some((path, _)) => format!("measured map {}", path.display()),
+        None => "IPM dq parameters".into(),
+    };
     println!(
-        "Drive-schedule study (loss model {:?}, strategy IV reading {:?}{axle}); Wh/mile = ∫V_bat·i_bus dt / distance",
-        params.loss_model, params.strategy_iv_reading
+        "Drive-schedule study of {} (machine: {machine}; loss model {:?}, strategy IV reading {:?}{axle}); Wh/mile = ∫V_bat·i_bus dt / distance",
+        car.name, params.loss_model, params.strategy_iv_reading
     );
     print!("{}", study::format_table(&rows));
     println!(
@@ -65,8 +72,8 @@ pub fn study_cmd(
         )?;
         write(path, &text)?;
     }
-    fig4(&model, out)?;
-    if sensitivity {
+    fig4(car, &model, out)?;
+    if sensitivity && car.map().is_none() {
         sensitivity_table(params, &schedules[..4])?;
     }
     Ok(())
@@ -94,12 +101,9 @@ fn print_details(rows: &[StudyRow]) {
 }
 
 /// Operating points per strategy over the boundaries, UDDS (seed 000 Fig. 4).
-fn fig4(model: &CoSim, out: &Path) -> Result<(), CliError> {
+fn fig4(car: &Car, model: &CoSim, out: &Path) -> Result<(), CliError> {
     let ev = &model.params.ev;
-    let curves = boundary_curves(
-        &regenblend::machine::Machine::new(ev.machine, ev.battery),
-        120,
-    );
+    let curves = curves_of(car, 120);
     let udds = schedule::builtin("udds")?;
     let trace = demand_trace(&udds, &ev.vehicle, &ev.options);
     for strategy in Strategy::ALL {
@@ -115,7 +119,8 @@ fn fig4(model: &CoSim, out: &Path) -> Result<(), CliError> {
         });
         let p = out.join(format!("fig4_udds_strategy_{}.svg", strategy.label()));
         let title = format!(
-            "UDDS operating points, strategy {} (seed 000 Fig. 4)",
+            "{}: UDDS operating points, strategy {}",
+            car.name,
             strategy.label()
         );
         xy_chart(&p, &title, "speed ω, rad/s", "torque T, N·m", &series)?;

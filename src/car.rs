@@ -1,0 +1,254 @@
+//! The car file: one TOML file that describes a car — its name, `[vehicle]`, `[machine]`
+//! (the IPM's dq parameters, or `map = "FILE.csv"`, a measured map relative to the car
+//! file), `[battery]` and the modelling `[options]` — read by every command.
+//!
+//! ```toml
+//! name = "Example EV"
+//! [vehicle]
+//! mass_kg = 1850.0
+//! [machine]
+//! map = "supplier.csv"     # or pole_pairs, copper_resistance_ohm, … (the IPM)
+//! [battery]
+//! open_circuit_voltage_v = 400.0
+//! ```
+//!
+//! Entries left out take their defaults (Table I). Every mistake is reported with the file,
+//! the line, the key and the value ([`CarError`]); no second format is tried.
+
+use crate::machine::{MapError, MeasuredMap};
+use crate::params::{Params, Problem, Validate};
+use std::fmt;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+/// A car, read from its file.
+#[derive(Debug, Clone)]
+pub struct Car {
+    /// Its name (plot titles, FMU descriptions); the file's stem when the file has none.
+    pub name: String,
+    /// Machine (dq parameters, unused with a map), battery, vehicle and options.
+    pub params: Params,
+    /// The measured machine map, with the path it was read from.
+    pub machine_map: Option<(PathBuf, Arc<MeasuredMap>)>,
+}
+
+impl Default for Car {
+    fn default() -> Self {
+        Self {
+            name: "Table I car (seed 000)".into(),
+            params: Params::default(),
+            machine_map: None,
+        }
+    }
+}
+
+impl Car {
+    /// The measured map, if the machine is one.
+    pub fn map(&self) -> Option<&Arc<MeasuredMap>> {
+        self.machine_map.as_ref().map(|(_, m)| m)
+    }
+}
+
+/// Why a car file cannot be used.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CarError {
+    /// The file cannot be read, or is not TOML (toml's message names line and column).
+    File { file: String, message: String },
+    /// An entry that is wrong: the file, its line, the key and what is wrong.
+    Entry {
+        file: String,
+        line: Option<usize>,
+        key: String,
+        value: Option<String>,
+        message: String,
+    },
+    /// The measured map named by `[machine] map` is refused.
+    Map(MapError),
+}
+
+impl fmt::Display for CarError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CarError::File { file, message } => write!(f, "car file {file}: {message}"),
+            CarError::Entry {
+                file,
+                line,
+                key,
+                value,
+                message,
+            } => {
+                write!(f, "car file {file}")?;
+                if let Some(l) = line {
+                    write!(f, ", line {l}")?;
+                }
+                match value {
+                    Some(v) => write!(f, ": {key} = {v}: {message}"),
+                    None => write!(f, ": {key}: {message}"),
+                }
+            }
+            CarError::Map(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for CarError {}
+
+/// The 1-based line of byte `at` in `text`.
+fn line_of(text: &str, at: usize) -> usize {
+    text[..at.min(text.len())].matches('\n').count() + 1
+}
+
+/// The entries of the file outside [`Params`]: (key path, byte range of key and value,
+/// string value).
+struct Extra {
+    key: &'static str,
+    range: std::ops::Range<usize>,
+    value: Option<String>,
+}
+
+/// Finds `name` and `machine.map` in the document.
+fn extras(text: &str, doc: &toml::de::DeTable) -> Vec<Extra> {
+    use toml::de::DeValue;
+    let mut out = Vec::new();
+    let entry = |key: &'static str,
+                 k: &toml::Spanned<toml::de::DeString>,
+                 v: &toml::Spanned<DeValue>| Extra {
+        key,
+        range: k.span().start..v.span().end,
+        value: match v.get_ref() {
+            DeValue::String(s) => Some(s.to_string()),
+            _ => None,
+        },
+    };
+    for (k, v) in doc.iter() {
+        if k.get_ref().as_ref() == "name" {
+            out.push(entry("name", k, v));
+        }
+        if k.get_ref().as_ref() == "machine" {
+            if let DeValue::Table(t) = v.get_ref() {
+                for (k2, v2) in t.iter() {
+                    if k2.get_ref().as_ref() == "map" {
+                        out.push(entry("machine.map", k2, v2));
+                    }
+                }
+            }
+        }
+    }
+    let _ = text;
+    out
+}
+
+/// The line of `key` (a dotted path, `machine.current_limit_a`) in the document.
+fn key_line(text: &str, doc: &toml::de::DeTable, key: &str) -> Option<usize> {
+    use toml::de::DeValue;
+    let mut parts = key.split('.');
+    let first = parts.next()?;
+    let (mut k, mut v) = doc.iter().find(|(k, _)| k.get_ref().as_ref() == first)?;
+    for part in parts {
+        let DeValue::Table(t) = v.get_ref() else {
+            break;
+        };
+        (k, v) = t.iter().find(|(k, _)| k.get_ref().as_ref() == part)?;
+    }
+    Some(line_of(text, k.span().start))
+}
+
+/// Reads a car file (see the module documentation).
+pub fn load(path: &Path) -> Result<Car, CarError> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path).map_err(|e| CarError::File {
+        file: file.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
+    from_str(&text, &file, path.parent().unwrap_or(Path::new(".")))
+}
+
+/// Reads car-file text; `file` names it in errors, `dir` is where a map path is relative
+/// to.
+pub fn from_str(text: &str, file: &str, dir: &Path) -> Result<Car, CarError> {
+    let doc = toml::de::DeTable::parse(text).map_err(|e| CarError::File {
+        file: file.to_string(),
+        message: format!("invalid TOML: {e}"),
+    })?;
+    let extras = extras(text, doc.get_ref());
+    // The text Params reads: the entries it does not know blanked out, every other byte
+    // where it was, so toml's line and column stay the file's.
+    let mut masked = text.to_string();
+    for e in &extras {
+        let blank: String = text[e.range.clone()]
+            .chars()
+            .map(|c| if c == '\n' { '\n' } else { ' ' })
+            .collect();
+        masked.replace_range(e.range.clone(), &blank);
+    }
+    let entry_error = |key: &str, line: Option<usize>, message: String| CarError::Entry {
+        file: file.to_string(),
+        line,
+        key: key.to_string(),
+        value: None,
+        message,
+    };
+    let parsed: Params = toml::from_str(&masked).map_err(|e| CarError::File {
+        file: file.to_string(),
+        message: e.to_string().trim_end().to_string(),
+    })?;
+    if let Err(problems) = parsed.validate() {
+        let first: &Problem = &problems.0[0];
+        let line = key_line(text, doc.get_ref(), &first.name);
+        let mut message = first.requirement.to_string();
+        if problems.0.len() > 1 {
+            let rest: Vec<String> = problems.0[1..].iter().map(|p| p.to_string()).collect();
+            message.push_str(&format!("; also {}", rest.join("; ")));
+        }
+        return Err(CarError::Entry {
+            file: file.to_string(),
+            line,
+            key: first.name.clone(),
+            value: Some(crate::text::Num(first.value).to_string()),
+            message,
+        });
+    }
+    let mut car = Car {
+        name: Path::new(file)
+            .file_stem()
+            .map_or("car".into(), |s| s.to_string_lossy().into_owned()),
+        params: parsed,
+        machine_map: None,
+    };
+    for e in extras {
+        let line = Some(line_of(text, e.range.start));
+        let Some(value) = e.value else {
+            return Err(entry_error(e.key, line, "must be a string".into()));
+        };
+        match e.key {
+            "name" => car.name = value,
+            _ => {
+                use crate::bound::Fields;
+                let dq: Vec<&str> = crate::params::MachineParams::FIELDS
+                    .iter()
+                    .map(|f| f.name)
+                    .filter(|f| key_line(text, doc.get_ref(), &format!("machine.{f}")).is_some())
+                    .collect();
+                if let Some(f) = dq.first() {
+                    return Err(entry_error(
+                        &format!("machine.{f}"),
+                        key_line(text, doc.get_ref(), &format!("machine.{f}")),
+                        format!(
+                            "a machine is either a measured map (machine.map = \"{value}\") or \
+                             the IPM's dq parameters, not both"
+                        ),
+                    ));
+                }
+                let map_path = dir.join(&value);
+                let map = MeasuredMap::read(&map_path).map_err(CarError::Map)?;
+                car.machine_map = Some((map_path, Arc::new(map)));
+            }
+        }
+    }
+    Ok(car)
+}
+
+/// The car of `path`, or the Table I car when there is none.
+pub fn load_or_default(path: Option<&Path>) -> Result<Car, CarError> {
+    path.map_or_else(|| Ok(Car::default()), load)
+}
