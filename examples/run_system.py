@@ -48,7 +48,7 @@ def fmpy_simulate_ssp(ssp, step, latency):
     from fmpy.ssp.ssd import Parameter, read_ssv
 
     system = read_system(ssp)
-    params = read_ssv(ssp, resource="resources/TableI.ssv")
+    params = read_ssv(ssp, resource="resources/parameters.ssv")
     params.parameters = [p for p in params.parameters if p.type != "Enumeration"]
     params.parameters.append(Parameter(name="Vehicle.driver.latency_steps", type="Integer",
                                        value=str(latency)))

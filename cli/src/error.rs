@@ -24,6 +24,8 @@ pub enum CliError {
     Schedule(ScheduleError),
     /// The co-simulation model could not be built or run.
     CoSim(CoSimError),
+    /// The vehicle FMU's model refused the car's parameters.
+    Vehicle(regenblend_vehicle_fmu::error::ModelError),
     /// The loss map could not be built.
     LossMap(LossMapError),
     /// A file or folder that could not be read or written.
@@ -56,6 +58,7 @@ impl fmt::Display for CliError {
             CliError::Problems(e) => write!(f, "{e}"),
             CliError::Schedule(e) => write!(f, "{e}"),
             CliError::CoSim(e) => write!(f, "{e}"),
+            CliError::Vehicle(e) => write!(f, "vehicle FMU: {e}"),
             CliError::LossMap(e) => write!(f, "{e}"),
             CliError::Io { path, source } => write!(f, "{}: {source}", path.display()),
             CliError::MissingArgument(what) => write!(f, "{what}"),
@@ -76,6 +79,7 @@ impl std::error::Error for CliError {
             CliError::Problems(e) => Some(e),
             CliError::Schedule(e) => Some(e),
             CliError::CoSim(e) => Some(e),
+            CliError::Vehicle(e) => Some(e),
             CliError::LossMap(e) => Some(e),
             CliError::Io { source, .. } => Some(source),
             CliError::MissingArgument(_) | CliError::Template(_) => None,
@@ -103,6 +107,7 @@ from!(
     Problems(Problems),
     Schedule(ScheduleError),
     CoSim(CoSimError),
+    Vehicle(regenblend_vehicle_fmu::error::ModelError),
     LossMap(LossMapError),
     Template(TemplateError),
     Package(PackageError),

@@ -6,12 +6,12 @@
 //! udds.ssd ftp.ssd us06.ssd nycc.ssd hwfet.ssd   one variant per schedule
 //! resources/RegenBlend.fmu
 //! resources/RegenBlendVehicle.fmu
-//! resources/TableI.ssv         every parameter of both FMUs at its default (Table I)
+//! resources/parameters.ssv    every parameter of both FMUs: Table I, or the car's values
 //! ```
 //!
 //! Each SSD holds the two components with a connector for every input and output, the five
 //! connections (speed and demands to RegenBlend, torques to the vehicle), two parameter
-//! bindings at the system level — `resources/TableI.ssv`, then inline the variant's
+//! bindings at the system level — `resources/parameters.ssv`, then inline the variant's
 //! `Vehicle.schedule` (a later binding at the same level takes priority, SSP 1.0 §5.3.3) —
 //! and a DefaultExperiment over the schedule's length.
 //!
@@ -47,7 +47,7 @@ pub const SYSTEM: &str = "RegenBlendVehicle";
 /// Archive paths of the two FMUs and the parameter set.
 pub const REGENBLEND_FMU: &str = "resources/RegenBlend.fmu";
 pub const VEHICLE_FMU: &str = "resources/RegenBlendVehicle.fmu";
-pub const PARAMETER_SET: &str = "resources/TableI.ssv";
+pub const PARAMETER_SET: &str = "resources/parameters.ssv";
 /// The default SSD.
 pub const DEFAULT_SSD: &str = "SystemStructure.ssd";
 /// Type of OMSimulator's annotation of a System (its exports write it so).
@@ -82,36 +82,51 @@ pub const CONNECTIONS: [(&str, &str, &str, &str); 5] = [
     ),
 ];
 
-/// One FMU's side of the system: its component name, archive path, variables, start
-/// model, enumeration types and units.
+/// One FMU's side of the system: its component name, archive path, variables and start
+/// model.
 struct Side<M: 'static> {
     name: &'static str,
     source: &'static str,
     variables: &'static [Variable<M>],
     start: M,
-    types: &'static [&'static EnumType],
-    units: &'static [Unit],
 }
 
-fn regenblend() -> Side<RegenBlend> {
+/// The two FMUs a system is packed with, as start models (their parameters are what the
+/// parameter set binds), and the parameter set's name.
+#[derive(Debug, Clone)]
+pub struct Models {
+    pub regenblend: RegenBlend,
+    pub vehicle: Vehicle,
+    /// The `name` of the parameter set (the car's).
+    pub name: String,
+}
+
+impl Default for Models {
+    /// The default FMUs' start models: Table I and the documented defaults.
+    fn default() -> Self {
+        Self {
+            regenblend: model_description::start_model(),
+            vehicle: regenblend_vehicle_fmu::start_model(),
+            name: "TableI".into(),
+        }
+    }
+}
+
+fn regenblend(start: RegenBlend) -> Side<RegenBlend> {
     Side {
         name: REGENBLEND,
         source: REGENBLEND_FMU,
         variables: model_description::VARIABLES,
-        start: model_description::start_model(),
-        types: &model_description::TYPES,
-        units: &model_description::units::UNITS,
+        start,
     }
 }
 
-fn vehicle() -> Side<Vehicle> {
+fn vehicle(start: Vehicle) -> Side<Vehicle> {
     Side {
         name: VEHICLE,
         source: VEHICLE_FMU,
         variables: regenblend_vehicle_fmu::table::VARIABLES,
-        start: regenblend_vehicle_fmu::start_model(),
-        types: &regenblend_vehicle_fmu::table::TYPES,
-        units: &regenblend_vehicle_fmu::table::UNITS,
+        start,
     }
 }
 
@@ -236,7 +251,10 @@ fn write_units(x: &mut Xml, element: &str, units: &[Unit]) {
 /// Enumeration types of both sides, each once, by name.
 fn all_types() -> Vec<&'static EnumType> {
     let mut out: Vec<&'static EnumType> = Vec::new();
-    for t in regenblend().types.iter().chain(vehicle().types) {
+    let types = model_description::TYPES
+        .iter()
+        .chain(&regenblend_vehicle_fmu::table::TYPES);
+    for t in types {
         if !out.iter().any(|o| o.name == t.name) {
             out.push(t);
         }
@@ -247,7 +265,10 @@ fn all_types() -> Vec<&'static EnumType> {
 /// Units of both sides, each once, by name (the same name must mean the same unit).
 fn all_units() -> Vec<Unit> {
     let mut out: Vec<Unit> = Vec::new();
-    for u in regenblend().units.iter().chain(vehicle().units) {
+    let units = model_description::units::UNITS
+        .iter()
+        .chain(&regenblend_vehicle_fmu::table::UNITS);
+    for u in units {
         match out.iter().find(|o| o.name == u.name) {
             Some(o) => assert_eq!(o, u, "unit {} defined two ways", u.name),
             None => out.push(*u),
@@ -269,7 +290,8 @@ pub fn ssd_name(variant: Option<ScheduleChoice>) -> String {
 /// The SSD that follows `schedule`, with its stop time, called `name`.
 pub fn system_structure(schedule: ScheduleChoice, name: &str) -> String {
     let (start, stop) = regenblend_vehicle_fmu::builtin_references()[schedule.index()].span_s();
-    let (rb, veh) = (regenblend(), vehicle());
+    let m = Models::default();
+    let (rb, veh) = (regenblend(m.regenblend), vehicle(m.vehicle));
     let mut x = Xml::new();
     x.start(
         "ssd:SystemStructureDescription",
@@ -392,10 +414,14 @@ fn write_oms_experiment(x: &mut Xml, name: &str) {
     write_oms(x, &attributes, |_| {});
 }
 
-/// `resources/TableI.ssv`: every settable parameter of both FMUs at its start value
-/// (Table I and the documented defaults) but `Vehicle.schedule`, which each SSD sets.
-pub fn parameter_set() -> String {
-    let (rb, veh) = (regenblend(), vehicle());
+/// `resources/parameters.ssv`: every settable parameter of both FMUs at its start value in
+/// `models` (for the default system Table I and the documented defaults, for a car its
+/// values) but `Vehicle.schedule`, which each SSD sets; the set is named `models.name`.
+pub fn parameter_set(models: &Models) -> String {
+    let (rb, veh) = (
+        regenblend(models.regenblend.clone()),
+        vehicle(models.vehicle.clone()),
+    );
     let mut x = Xml::new();
     x.start(
         "ssv:ParameterSet",
@@ -403,7 +429,7 @@ pub fn parameter_set() -> String {
             ("xmlns:ssc", NS_SSC),
             ("xmlns:ssv", NS_SSV),
             ("version", "1.0"),
-            ("name", "TableI"),
+            ("name", &models.name),
             (
                 "generationTool",
                 concat!("regenblend-vehicle-fmu ", env!("CARGO_PKG_VERSION")),
@@ -420,13 +446,19 @@ pub fn parameter_set() -> String {
     x.finish()
 }
 
-/// Every generated SSP file as (archive path, text): the SSDs and the SSV (the two FMUs'
-/// archives are added beside them, [`REGENBLEND_FMU`] and [`VEHICLE_FMU`]).
+/// Every generated SSP file of the default system as (archive path, text) ([`files_for`]).
 pub fn files() -> Vec<(String, String)> {
+    files_for(&Models::default())
+}
+
+/// Every generated SSP file of a system of `models` as (archive path, text): the SSDs and
+/// the SSV (the two FMUs' archives are added beside them, [`REGENBLEND_FMU`] and
+/// [`VEHICLE_FMU`]).
+pub fn files_for(models: &Models) -> Vec<(String, String)> {
     let default = system_structure(ScheduleChoice::default(), &ssd_name(None));
     let mut out = vec![
         (DEFAULT_SSD.to_string(), default),
-        (PARAMETER_SET.to_string(), parameter_set()),
+        (PARAMETER_SET.to_string(), parameter_set(models)),
     ];
     for s in ScheduleChoice::ALL {
         let text = system_structure(s, &ssd_name(Some(s)));

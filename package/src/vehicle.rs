@@ -2,7 +2,10 @@
 //! `resources/params.toml` (the default parameters) and `resources/schedules/<name>.csv`,
 //! the EPA schedules the driver follows (the repository's `schedules/` files verbatim).
 
-use regenblend_vehicle_fmu::fmu_model::{default_params_toml, PARAMETER_FILE, SCHEDULE_DIR};
+use regenblend_vehicle_fmu::fmu_model::{params_toml, PARAMETER_FILE, SCHEDULE_DIR};
+use regenblend_vehicle_fmu::model::VehicleModel;
+use regenblend_vehicle_fmu::params::VehicleFmuParams;
+use regenblend_vehicle_fmu::Vehicle;
 
 /// The schedules the FMU ships, by name.
 const SCHEDULES: [(&str, &str); 5] = [
@@ -13,16 +16,35 @@ const SCHEDULES: [(&str, &str); 5] = [
     ("hwfet", include_str!("../../schedules/hwfet.csv")),
 ];
 
-/// The archive files besides the binaries, as (archive name, bytes).
+/// The default FMU's archive files besides the binaries ([`files_for`]).
 pub fn files() -> Vec<(String, Vec<u8>)> {
+    files_for(&VehicleFmuParams::default()).expect("the default parameters are valid")
+}
+
+/// The vehicle FMU of `params` as a start model (what its archive's start values are).
+pub fn model(
+    params: &VehicleFmuParams,
+) -> Result<Vehicle, regenblend_vehicle_fmu::error::ModelError> {
+    VehicleModel::new(*params, regenblend_vehicle_fmu::builtin_references()).map(Vehicle)
+}
+
+/// The archive files of a parameter set besides the binaries, as (archive name, bytes):
+/// modelDescription.xml with its start values (the GUID the binary's), params.toml and
+/// the schedules.
+pub fn files_for(
+    params: &VehicleFmuParams,
+) -> Result<Vec<(String, Vec<u8>)>, regenblend_vehicle_fmu::error::ModelError> {
+    let model = model(params)?;
+    let xml = fmi_layer::xml::document(
+        &regenblend_vehicle_fmu::INFO,
+        &model,
+        regenblend_vehicle_fmu::guid(),
+    );
     let mut out = vec![
-        (
-            "modelDescription.xml".to_string(),
-            regenblend_vehicle_fmu::model_description_xml().into_bytes(),
-        ),
+        ("modelDescription.xml".to_string(), xml.into_bytes()),
         (
             format!("resources/{PARAMETER_FILE}"),
-            default_params_toml().into_bytes(),
+            params_toml(params).into_bytes(),
         ),
     ];
     for (name, text) in SCHEDULES {
@@ -31,5 +53,5 @@ pub fn files() -> Vec<(String, Vec<u8>)> {
             text.as_bytes().to_vec(),
         ));
     }
-    out
+    Ok(out)
 }

@@ -129,7 +129,7 @@ fn each_variant_sets_its_schedule_and_runs_its_length() {
 
 #[test]
 fn the_parameter_set_holds_every_settable_parameter_but_the_schedule() {
-    let text = parameter_set();
+    let text = parameter_set(&regenblend_package::ssp::Models::default());
     let count = |v: &[&str]| v.len();
     let rb: Vec<_> = model_description::VARIABLES
         .iter()

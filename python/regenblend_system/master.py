@@ -22,6 +22,7 @@ component in `Master.warnings`, anything worse stops the run.
 
 import ctypes
 import os
+import warnings
 import shutil
 import tempfile
 import zipfile
@@ -73,11 +74,63 @@ class Master:
                 self.components[name] = Component(name, os.path.join(self.workdir, source),
                                                   os.path.join(self.workdir, "unzipped"))
             self.parameters = {n: p.value for n, p in self.system.parameters.items()}
+            self._warn_overridden()
             self.parameters.update(parameters or {})
+            self._warn_disagreeing()
             self.order = self._order()
         except BaseException:
             self.free()
             raise
+
+    def _start(self, component, var):
+        """The start value of `component`'s parameter `var` in its modelDescription.xml, as
+        the SSV writes values (a number; an enumeration's item value), or None."""
+        v = self.components[component].variables.get(var)
+        if v is None or v.start is None:
+            return None
+        try:
+            return float(v.start)
+        except ValueError:
+            return {"true": 1.0, "false": 0.0}.get(v.start, v.start)
+
+    @staticmethod
+    def _same(a, b):
+        try:
+            return float(a) == float(b)
+        except (TypeError, ValueError):
+            return a == b
+
+    def _warn_overridden(self):
+        """Warns (stderr) for every parameter the SSP's bindings set to another value than
+        the FMU inside carries: a parameterised FMU put into an SSP runs the SSP's values."""
+        for name, value in self.parameters.items():
+            comp, var = name.split(".", 1)
+            start = self._start(comp, var)
+            if start is not None and not self._same(start, value):
+                warnings.warn(f"{comp}: its FMU carries {var} = {start:g}, the SSP's parameter "
+                              f"binding overrides it with {value}" if isinstance(start, float)
+                              else f"{comp}: its FMU carries {var} = {start}, the SSP's "
+                              f"parameter binding overrides it with {value}", stacklevel=3)
+
+    def _warn_disagreeing(self):
+        """Warns (stderr), naming both values, for every parameter of the same name that the
+        components run with different values (the vehicle and the options both FMUs read)."""
+        names = [set(c.variables) for c in self.components.values()]
+        shared = set.intersection(*names) if len(names) > 1 else set()
+        for var in sorted(shared):
+            values = {}
+            for comp in self.components:
+                v = self.components[comp].variables[var]
+                if v.causality != "parameter":
+                    break
+                values[comp] = self.parameters.get(f"{comp}.{var}", self._start(comp, var))
+            else:
+                first, *rest = values.items()
+                for comp, value in rest:
+                    if not self._same(first[1], value):
+                        warnings.warn(f"{first[0]}.{var} = {first[1]} but {comp}.{var} = "
+                                      f"{value}: the FMUs disagree on a quantity they share",
+                                      stacklevel=3)
 
     def _order(self):
         """The connections in an order that sets every input a feedthrough output depends on

@@ -312,7 +312,7 @@ def test_ecos_leaves_its_ssp_folder_in_the_temporary_directory(ecos, tmp_path):
 
 
 def with_masses(mass):
-    """An SSV edit: every `vehicle.mass` of TableI.ssv set to `mass`."""
+    """An SSV edit: every `vehicle.mass` of parameters.ssv set to `mass`."""
     def edit(root):
         for p in root.iterfind(".//ssv:Parameter", E.NS):
             if p.get("name").endswith(".vehicle.mass"):
@@ -350,7 +350,7 @@ def read_mass(engine, ssp):
 @pytest.mark.parametrize("engine", ["libcosim", "ecos"])
 def test_neither_engine_reads_the_system_level_parameter_bindings(engine, request,
                                                                   enum_free_ssp, tmp_path):
-    """The SSP binds resources/TableI.ssv (and the schedule) at its System level; both
+    """The SSP binds resources/parameters.ssv (and the schedule) at its System level; both
     engines read ParameterBindings of Components only (libcosim ssp_parser.cpp:153, the
     System's children read at 131-204; Ecos ssp.cpp:151, parse_system 218-231). A vehicle
     mass of 2000 kg in the SSV leaves the FMU's start, 1653.8 kg; the control group, the
@@ -363,7 +363,7 @@ def test_neither_engine_reads_the_system_level_parameter_bindings(engine, reques
     base = enum_free_ssp if engine == "libcosim" else archive(SSP)
     assert read_mass(engine, base) == 1653.8
     ssv = E.copy_ssp(base, tmp_path / "ssv.ssp",
-                     edit={"resources/TableI.ssv": with_masses(2000.0)})
+                     edit={"resources/parameters.ssv": with_masses(2000.0)})
     assert read_mass(engine, ssv) == 1653.8
     component = E.copy_ssp(base, tmp_path / "component.ssp",
                            edit={"SystemStructure.ssd": with_component_mass(2000.0)})

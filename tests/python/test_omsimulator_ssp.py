@@ -150,7 +150,7 @@ def edited_ssp(ssp, out, edit):
     with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(out, "w") as w:
         for item in z.infolist():
             data = z.read(item.filename)
-            if item.filename == "resources/TableI.ssv":
+            if item.filename == "resources/parameters.ssv":
                 root = etree.fromstring(data)
                 edit(root)
                 data = etree.tostring(root, xml_declaration=True, encoding="UTF-8")

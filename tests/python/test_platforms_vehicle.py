@@ -190,11 +190,11 @@ def test_ssp_validates_against_the_ssp_1_0_schema():
             assert ssd_schema.validate(root), (name, ssd_schema.error_log)
             assert root.get("version") == "1.0"
             read_system(SSP, name)  # validating, with its bindings read
-        ssv = etree.fromstring(z.read("resources/TableI.ssv"))
+        ssv = etree.fromstring(z.read("resources/parameters.ssv"))
         assert ssv_schema.validate(ssv), ssv_schema.error_log
     ssd = read_ssd(str(SSP), validate=True)
     assert {c.name for c in ssd.system.elements} == {"RegenBlend", "Vehicle"}
-    assert len(read_ssv(str(SSP), resource="resources/TableI.ssv", validate=True).parameters) > 40
+    assert len(read_ssv(str(SSP), resource="resources/parameters.ssv", validate=True).parameters) > 40
 
 
 def test_master_gives_the_same_results_from_the_dist_ssp_as_from_the_development_ssp():

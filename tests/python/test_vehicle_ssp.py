@@ -73,7 +73,7 @@ def test_archive_holds_the_ssds_the_parameter_set_and_both_fmus(ssp):
     with zipfile.ZipFile(ssp) as z:
         names = sorted(z.namelist())
         assert names == sorted(["SystemStructure.ssd", *[f"{s}.ssd" for s in SCHEDULES],
-                                "resources/TableI.ssv", "resources/RegenBlend.fmu",
+                                "resources/parameters.ssv", "resources/RegenBlend.fmu",
                                 "resources/RegenBlendVehicle.fmu"])
         assert z.read("resources/RegenBlend.fmu") == (FMU_DIR / "RegenBlend.fmu").read_bytes()
         assert z.read("resources/RegenBlendVehicle.fmu") == VEHICLE_FMU.read_bytes()
@@ -93,7 +93,7 @@ def test_every_ssd_and_the_parameter_set_validate_against_the_ssp_1_0_schema(ssp
             root = etree.fromstring(z.read(name))
             assert ssd_schema.validate(root), (name, ssd_schema.error_log)
             assert root.get("version") == "1.0"
-        ssv = etree.fromstring(z.read("resources/TableI.ssv"))
+        ssv = etree.fromstring(z.read("resources/parameters.ssv"))
         assert ssv_schema.validate(ssv), ssv_schema.error_log
     # The schema catches what it should: an element out of place.
     bad = etree.fromstring(zipfile.ZipFile(ssp).read("udds.ssd"))
@@ -102,7 +102,7 @@ def test_every_ssd_and_the_parameter_set_validate_against_the_ssp_1_0_schema(ssp
     # FMPy's own reader (validating) takes the default SSD and the parameter set.
     ssd = read_ssd(ssp, validate=True)
     assert {c.name for c in ssd.system.elements} == {"RegenBlend", "Vehicle"}
-    assert len(read_ssv(ssp, resource="resources/TableI.ssv", validate=True).parameters) > 40
+    assert len(read_ssv(ssp, resource="resources/parameters.ssv", validate=True).parameters) > 40
 
 
 def test_connectors_and_parameters_match_the_fmus_inside(ssp):
@@ -359,7 +359,7 @@ def test_fmpy_simulate_ssp_runs_the_default_system_and_latency_steps_compensates
         # fmi2SetInteger). FMPy 0.3.32 sets a Boolean to `value != 0.0` of its text
         # (fmpy/ssp/simulation.py, set_value), true for any text: right for the one Boolean,
         # Vehicle.driver.anti_windup = true.
-        params = read_ssv(ssp, resource="resources/TableI.ssv")
+        params = read_ssv(ssp, resource="resources/parameters.ssv")
         assert {p.type for p in params.parameters} == {"Real", "Integer", "Boolean"}
         assert [(p.name, p.value) for p in params.parameters if p.type == "Boolean"] == [
             ("Vehicle.driver.anti_windup", "true")]

@@ -107,12 +107,18 @@ pub fn missing_parameters(text: &str) -> Result<Vec<String>, toml::de::Error> {
 
 /// The default `resources/params.toml`: `VehicleFmuParams::default()` as TOML.
 pub fn default_params_toml() -> String {
+    params_toml(&VehicleFmuParams::default())
+}
+
+/// `resources/params.toml` of a parameter set (the default FMU's, or a car's packed by
+/// `regenblend system`), every field listed.
+pub fn params_toml(params: &VehicleFmuParams) -> String {
     format!(
-        "# RegenBlendVehicle FMU parameters, read by fmi2Instantiate. Defaults: Table I of seed 000\n\
-         # for the vehicle and options, the driver of vehicle/src/params.rs. Generated from\n\
-         # VehicleFmuParams::default() by pack-fmus; edit a copy.\n\
+        "# RegenBlendVehicle FMU parameters, read by fmi2Instantiate (defaults: Table I of seed\n\
+         # 000 for the vehicle and options, the driver of vehicle/src/params.rs). Packed with\n\
+         # the start values of modelDescription.xml: pack another set with `regenblend system`.\n\
          # schedule: one of udds, ftp, us06, nycc, hwfet (resources/schedules/<name>.csv).\n\n{}",
-        regenblend::params::to_toml(&VehicleFmuParams::default())
+        regenblend::params::to_toml(params)
     )
 }
 

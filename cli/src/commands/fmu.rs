@@ -21,9 +21,9 @@ use std::path::{Path, PathBuf};
 /// parameter file (the format of resources/params.toml), any other a car file
 /// (`regenblend::car`). Parameters the file leaves out take their defaults (the packed
 /// resources/params.toml lists them all).
-type MapBytes = Option<(String, Vec<u8>)>;
+pub type MapBytes = Option<(String, Vec<u8>)>;
 
-fn load(path: &Path) -> Result<(CoSimParams, MapBytes), CliError> {
+pub fn load(path: &Path) -> Result<(CoSimParams, MapBytes), CliError> {
     let text = std::fs::read_to_string(path).map_err(|source| CliError::Io {
         path: path.to_path_buf(),
         source,
@@ -72,20 +72,102 @@ fn changed(set: &CoSimParams) -> Result<Vec<String>, CliError> {
         .collect())
 }
 
-/// The template: the packed RegenBlend.fmu beside the executable's target folder unless
-/// given.
-fn template(from: Option<&Path>) -> Result<PathBuf, TemplateError> {
+/// The packed archive `name` beside the executable's target folder (target/fmu/), unless
+/// `from` is given.
+pub fn template_named(from: Option<&Path>, name: &str) -> Result<PathBuf, TemplateError> {
     if let Some(p) = from {
         return Ok(p.to_path_buf());
     }
     let beside = std::env::current_exe().ok().and_then(|exe| {
         let target = exe.parent()?.parent()?;
-        Some(target.join("fmu").join("RegenBlend.fmu"))
+        Some(target.join("fmu").join(name))
     });
     match beside {
         Some(p) if p.is_file() => Ok(p),
         _ => Err(TemplateError::NotFound),
     }
+}
+
+/// A template archive's entries, after checking that its modelDescription.xml names the
+/// `attribute` (guid or instantiationToken) `expected`, this build's interface.
+pub fn template_entries(
+    template: &Path,
+    mut expect: impl FnMut(&str) -> (&'static str, String),
+) -> Result<Vec<(String, Vec<u8>)>, CliError> {
+    let entries = archive::read(template).map_err(|source| CliError::Io {
+        path: template.to_path_buf(),
+        source,
+    })?;
+    let xml = entries
+        .iter()
+        .find(|(n, _)| n == "modelDescription.xml")
+        .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
+        .ok_or_else(|| TemplateError::NoModelDescription(template.to_path_buf()))?;
+    let (attribute, expected) = expect(&xml);
+    if !xml.contains(&format!("{attribute}=\"{expected}\"")) {
+        return Err(TemplateError::OtherInterface {
+            path: template.to_path_buf(),
+            attribute,
+            expected,
+        }
+        .into());
+    }
+    Ok(entries)
+}
+
+/// `entries` with every file of `written` in place of its namesake and without `drop`.
+pub fn replace_files(
+    entries: Vec<(String, Vec<u8>)>,
+    written: Vec<(String, Vec<u8>)>,
+    drop: &[String],
+) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = entries
+        .into_iter()
+        .filter(|(name, _)| !drop.contains(name))
+        .filter(|(name, _)| !written.iter().any(|(w, _)| w == name))
+        .collect();
+    files.extend(written);
+    files
+}
+
+/// The archive of RegenBlend for the set `set` (and measured map `map`) from the binaries
+/// of `template`, whose standard it keeps; and that standard.
+pub fn pack_regenblend(
+    set: &CoSimParams,
+    map: &MapBytes,
+    template: &Path,
+) -> Result<(Vec<u8>, Version), CliError> {
+    let mut version = Version::Fmi2;
+    let entries = template_entries(template, |xml| {
+        // The template's standard: an FMI 3.0 archive names its instantiation token, 2.0 a
+        // GUID.
+        if xml.contains("fmiVersion=\"3.0\"") {
+            version = Version::Fmi3;
+            let token = model_description::instantiation_token();
+            ("instantiationToken", token.to_string())
+        } else {
+            ("guid", model_description::guid().to_string())
+        }
+    })?;
+    let map_ref = map.as_ref().map(|(n, b)| (n.as_str(), b.as_slice()));
+    let written = files_with_map(set, version, map_ref)?;
+    let drop = [
+        format!("resources/{}", regenblend::blend::cache::SHIPPED_MAP_FILE),
+        format!(
+            "resources/{}",
+            model_description::fmu_model::MACHINE_MAP_FILE
+        ),
+    ];
+    let bytes = archive::pack(&replace_files(entries, written, &drop))?;
+    Ok((bytes, version))
+}
+
+/// Writes `bytes` to `path`.
+pub fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    std::fs::write(path, bytes).map_err(|source| CliError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Result<(), CliError> {
@@ -94,49 +176,16 @@ pub fn fmu(params_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
     ))?;
     let (set, map) = load(params_path)?;
     let changed = changed(&set)?;
-    let template = template(from)?;
-    let entries = archive::read(&template).map_err(|source| CliError::Io {
-        path: template.clone(),
-        source,
-    })?;
-    let xml = entries
-        .iter()
-        .find(|(n, _)| n == "modelDescription.xml")
-        .map(|(_, b)| String::from_utf8_lossy(b).into_owned())
-        .ok_or_else(|| TemplateError::NoModelDescription(template.clone()))?;
-    // The template's standard: an FMI 3.0 archive names its instantiation token, 2.0 a GUID.
-    let (version, attribute, guid) = if xml.contains("fmiVersion=\"3.0\"") {
-        let token = model_description::instantiation_token();
-        (Version::Fmi3, "instantiationToken", token)
-    } else {
-        (Version::Fmi2, "guid", model_description::guid())
+    let template = template_named(from, "RegenBlend.fmu")?;
+    let (bytes, version) = pack_regenblend(&set, &map, &template)?;
+    write_bytes(out, &bytes)?;
+    let (attribute, guid) = match version {
+        Version::Fmi3 => (
+            "instantiationToken",
+            model_description::instantiation_token(),
+        ),
+        Version::Fmi2 => ("guid", model_description::guid()),
     };
-    if !xml.contains(&format!("{attribute}=\"{guid}\"")) {
-        return Err(TemplateError::OtherInterface {
-            path: template,
-            attribute,
-            expected: guid.to_string(),
-        }
-        .into());
-    }
-    let map_ref = map.as_ref().map(|(n, b)| (n.as_str(), b.as_slice()));
-    let written = files_with_map(&set, version, map_ref)?;
-    let tables = format!("resources/{}", regenblend::blend::cache::SHIPPED_MAP_FILE);
-    let measured = format!(
-        "resources/{}",
-        model_description::fmu_model::MACHINE_MAP_FILE
-    );
-    let mut files: Vec<(String, Vec<u8>)> = entries
-        .into_iter()
-        .filter(|(name, _)| *name != tables && *name != measured)
-        .filter(|(name, _)| !written.iter().any(|(w, _)| w == name))
-        .collect();
-    files.extend(written);
-    let bytes = archive::pack(&files)?;
-    std::fs::write(out, bytes).map_err(|source| CliError::Io {
-        path: out.to_path_buf(),
-        source,
-    })?;
     let list = if changed.is_empty() {
         "none".to_string()
     } else {

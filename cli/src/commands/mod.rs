@@ -10,6 +10,7 @@ mod lossmap;
 mod sensitivity;
 mod study;
 mod sweep;
+mod system;
 
 use clap::{Parser, Subcommand};
 use items::{parser, value_name};
@@ -133,6 +134,18 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Pack the closed loop for the car of --params: RegenBlend.fmu, RegenBlend-fmi3.fmu,
+    /// RegenBlendVehicle.fmu and RegenBlendVehicle.ssp in --out, every start value and the
+    /// SSP's parameter set the car's (the quantities both FMUs read from its one entry).
+    System {
+        /// The folder of this build's packed archives whose binaries are used (default:
+        /// target/fmu beside this executable's target folder).
+        #[arg(long)]
+        from: Option<PathBuf>,
+        /// The folder to write.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// The wheel demand of eq (10) over a schedule as CSV (time_s,speed_m_s,drive_force_n,brake_force_n).
     Demand {
         /// A built-in schedule name (udds, ftp, us06, nycc, hwfet) or a schedule file.
@@ -227,6 +240,9 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         )?,
         Command::Params => print!("{}", params::to_toml(&table_i()?)),
         Command::Fmu { from, out } => fmu::fmu(cli.params.as_deref(), from.as_deref(), &out)?,
+        Command::System { from, out } => {
+            system::system(cli.params.as_deref(), from.as_deref(), &out)?
+        }
     }
     Ok(())
 }

@@ -10,7 +10,7 @@
 //! RegenBlend-fmi3.fmu     the same with the FMI 3.0 description, binaries/x86_64-linux/
 //! RegenBlendVehicle.fmu   modelDescription.xml, binaries/linux64/RegenBlendVehicle.so,
 //!                         resources/params.toml, resources/schedules/<name>.csv
-//! RegenBlendVehicle.ssp   SystemStructure.ssd, <schedule>.ssd, resources/TableI.ssv,
+//! RegenBlendVehicle.ssp   SystemStructure.ssd, <schedule>.ssd, resources/parameters.ssv,
 //!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu
 //! ```
 //!

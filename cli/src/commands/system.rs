@@ -1,0 +1,77 @@
+//! `regenblend --params CAR.toml system --out DIR`: the closed loop packed for one car, from
+//! its car file: `RegenBlend.fmu`, `RegenBlend-fmi3.fmu`, `RegenBlendVehicle.fmu` and
+//! `RegenBlendVehicle.ssp` (both FMI 2.0 FMUs inside), each FMU's start values the car's and
+//! the SSP's parameter set too. The quantities both FMUs read (the vehicle and the
+//! modelling options: wheel radius, gear ratio and efficiency, the gear-loss convention, …)
+//! come from the one entry of the car file, so the two cannot disagree. The binaries come
+//! from the packed archives of this build (target/fmu/, or `--from DIR`).
+
+use super::fmu::{load, pack_regenblend, replace_files, template_entries, write_bytes};
+use super::io::make_dir;
+use crate::error::CliError;
+use regenblend_package::{archive, ssp, vehicle};
+use regenblend_vehicle_fmu::params::VehicleFmuParams;
+use std::path::{Path, PathBuf};
+
+/// The archive `name` in `from`, or beside the executable's target folder.
+fn template(from: Option<&Path>, name: &str) -> Result<PathBuf, CliError> {
+    Ok(super::fmu::template_named(
+        from.map(|d| d.join(name)).as_deref(),
+        name,
+    )?)
+}
+
+pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Result<(), CliError> {
+    let car_path = car_path.ok_or(CliError::MissingArgument(
+        "regenblend system needs --params CAR.toml",
+    ))?;
+    make_dir(out)?;
+    let (set, map) = load(car_path)?;
+    let name = regenblend::car::load(car_path)
+        .map(|c| c.name)
+        .unwrap_or_else(|_| "car".into());
+    let mut fmi2 = Vec::new();
+    for file in ["RegenBlend.fmu", "RegenBlend-fmi3.fmu"] {
+        let (bytes, _) = pack_regenblend(&set, &map, &template(from, file)?)?;
+        write_bytes(&out.join(file), &bytes)?;
+        if file == "RegenBlend.fmu" {
+            fmi2 = bytes;
+        }
+    }
+    // The vehicle reads the car's vehicle and options: the same values RegenBlend holds.
+    let vehicle_params = VehicleFmuParams {
+        vehicle: set.ev.vehicle,
+        options: set.ev.options,
+        ..VehicleFmuParams::default()
+    };
+    let vehicle_template = template(from, "RegenBlendVehicle.fmu")?;
+    let entries = template_entries(&vehicle_template, |_| {
+        ("guid", regenblend_vehicle_fmu::guid().to_string())
+    })?;
+    let written = vehicle::files_for(&vehicle_params)?;
+    let vehicle_fmu = archive::pack(&replace_files(entries, written, &[]))?;
+    write_bytes(&out.join("RegenBlendVehicle.fmu"), &vehicle_fmu)?;
+    let models = ssp::Models {
+        regenblend: model_description::RegenBlend(regenblend::cosim::CoSim::new(set)?),
+        vehicle: vehicle::model(&vehicle_params)?,
+        name: name.clone(),
+    };
+    let mut files: Vec<(String, Vec<u8>)> = ssp::files_for(&models)
+        .into_iter()
+        .map(|(n, text)| (n, text.into_bytes()))
+        .collect();
+    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2));
+    files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
+    write_bytes(&out.join("RegenBlendVehicle.ssp"), &archive::pack(&files)?)?;
+    eprintln!(
+        "wrote {}/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu and \
+         RegenBlendVehicle.ssp for {name} ({}): every start value and {} the car's{}",
+        out.display(),
+        car_path.display(),
+        ssp::PARAMETER_SET,
+        map.as_ref().map_or(String::new(), |(n, _)| format!(
+            "; machine: the measured map {n}"
+        ))
+    );
+    Ok(())
+}
