@@ -1,33 +1,158 @@
-//! The car file: one TOML file that describes a car — its name, `[vehicle]`, `[machine]`
-//! (the IPM's dq parameters, or `map = "FILE.csv"`, a measured map relative to the car
-//! file), `[battery]` and the modelling `[options]` — read by every command.
+//! The car file: one TOML file that describes a car and how it is modelled, read by every
+//! command (and, through them, by the Python master and sweep):
 //!
 //! ```toml
-//! name = "Example EV"
-//! [vehicle]
+//! name = "Example EV"          # plot titles, descriptions
+//! strategy = "optimal"         # the braking strategy (seed 000 Table II, or optimal)
+//! [vehicle]                    # mass, drag, wheel, gear … (eqs 10-11)
 //! mass_kg = 1850.0
-//! [machine]
-//! map = "supplier.csv"     # or pole_pairs, copper_resistance_ohm, … (the IPM)
-//! [battery]
-//! open_circuit_voltage_v = 400.0
+//! [machine]                    # the IPM's dq parameters, or a measured map:
+//! map = "supplier.csv"         #   relative to the car file
+//! [battery]                    # V_bat, R_bat, capacities, initial SOC
+//! [options]                    # the modelling choices of eqs 10-11 (gear loss when braking, …)
+//! [model]                      # loss model and table resolution, P1 limit, strategy IV
+//!                              # reading, SOC policy, braked axle, friction mode
+//! [axle]                       # the rear-axle optimiser (seed 001)
+//! [driver]                     # the closed loop's driver (RegenBlendVehicle.fmu)
 //! ```
 //!
-//! Entries left out take their defaults (Table I). Every mistake is reported with the file,
-//! the line, the key and the value ([`CarError`]); no second format is tried.
+//! Every quantity both FMUs read (the vehicle, the options) is one entry here. Entries left
+//! out take their defaults (Table I; `regenblend params` writes them all, each with its unit
+//! and bounds). Every mistake is reported with the file, the line, the key and the value
+//! ([`CarError`]); no second format is tried.
 
+use crate::axle::AxleParams;
+use crate::blend::{BrakedAxle, FrictionMode, Strategy};
+use crate::cosim::{CoSimParams, LossModel, MotoringLimit, SocPolicy, StrategyIvReading};
+use crate::driver::DriverParams;
 use crate::machine::{MapError, MeasuredMap};
-use crate::params::{Params, Problem, Validate};
+use crate::params::{
+    BatteryParams, MachineParams, ModelOptions, Params, Problem, Validate, VehicleParams,
+};
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
+
+/// The car file's `[model]`: how the car is modelled, beside the open options of eqs 10-11.
+/// Each entry is the `CoSimParams` field of its name.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelChoices {
+    pub loss_model: LossModel,
+    pub table_torque_step_nm: f64,
+    pub table_speed_step_rad_s: f64,
+    pub motoring_limit: MotoringLimit,
+    pub strategy_iv_reading: StrategyIvReading,
+    pub soc_policy: SocPolicy,
+    pub braked_axle: BrakedAxle,
+    pub friction_mode: FrictionMode,
+}
+
+impl Default for ModelChoices {
+    fn default() -> Self {
+        CarFile::of(&CoSimParams::default(), &DriverParams::default()).model
+    }
+}
+
+/// A car file's contents (what [`load`] reads and `regenblend params` writes).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CarFile {
+    pub strategy: Strategy,
+    pub vehicle: VehicleParams,
+    pub machine: MachineParams,
+    pub battery: BatteryParams,
+    pub options: ModelOptions,
+    pub model: ModelChoices,
+    pub axle: AxleParams,
+    pub driver: DriverParams,
+}
+
+impl Default for CarFile {
+    fn default() -> Self {
+        Self::of(&CoSimParams::default(), &DriverParams::default())
+    }
+}
+
+impl CarFile {
+    /// The file of a parameter set and a driver.
+    pub fn of(p: &CoSimParams, driver: &DriverParams) -> Self {
+        Self {
+            strategy: p.strategy,
+            vehicle: p.ev.vehicle,
+            machine: p.ev.machine,
+            battery: p.ev.battery,
+            options: p.ev.options,
+            model: ModelChoices {
+                loss_model: p.loss_model,
+                table_torque_step_nm: p.table_torque_step_nm,
+                table_speed_step_rad_s: p.table_speed_step_rad_s,
+                motoring_limit: p.motoring_limit,
+                strategy_iv_reading: p.strategy_iv_reading,
+                soc_policy: p.soc_policy,
+                braked_axle: p.braked_axle,
+                friction_mode: p.friction_mode,
+            },
+            axle: p.axle,
+            driver: *driver,
+        }
+    }
+
+    /// The co-simulation parameters it describes.
+    pub fn cosim(&self) -> CoSimParams {
+        let m = &self.model;
+        CoSimParams {
+            ev: Params {
+                machine: self.machine,
+                battery: self.battery,
+                vehicle: self.vehicle,
+                options: self.options,
+            },
+            strategy: self.strategy,
+            loss_model: m.loss_model,
+            table_torque_step_nm: m.table_torque_step_nm,
+            table_speed_step_rad_s: m.table_speed_step_rad_s,
+            motoring_limit: m.motoring_limit,
+            strategy_iv_reading: m.strategy_iv_reading,
+            braked_axle: m.braked_axle,
+            friction_mode: m.friction_mode,
+            axle: self.axle,
+            soc_policy: m.soc_policy,
+        }
+    }
+
+    /// Every problem, named by its car-file path: `CoSimParams`'s own fields are in
+    /// `[model]`, the others where `CoSimParams` names them.
+    pub fn problems(&self) -> Vec<Problem> {
+        let mut p: Vec<Problem> = self
+            .cosim()
+            .problems()
+            .into_iter()
+            .map(|p| match p.name.contains('.') {
+                true => p,
+                false => p.within("model"),
+            })
+            .collect();
+        p.extend(
+            self.driver
+                .problems()
+                .into_iter()
+                .map(|p| p.within("driver")),
+        );
+        p
+    }
+}
 
 /// A car, read from its file.
 #[derive(Debug, Clone)]
 pub struct Car {
     /// Its name (plot titles, FMU descriptions); the file's stem when the file has none.
     pub name: String,
-    /// Machine (dq parameters, unused with a map), battery, vehicle and options.
-    pub params: Params,
+    /// The car and its modelling choices (the dq parameters unused with a map).
+    pub params: CoSimParams,
+    /// The closed loop's driver.
+    pub driver: DriverParams,
     /// The measured machine map, with the path it was read from.
     pub machine_map: Option<(PathBuf, Arc<MeasuredMap>)>,
 }
@@ -36,7 +161,8 @@ impl Default for Car {
     fn default() -> Self {
         Self {
             name: "Table I car (seed 000)".into(),
-            params: Params::default(),
+            params: CoSimParams::default(),
+            driver: DriverParams::default(),
             machine_map: None,
         }
     }
@@ -188,16 +314,16 @@ pub fn from_str(text: &str, file: &str, dir: &Path) -> Result<Car, CarError> {
         value: None,
         message,
     };
-    let parsed: Params = toml::from_str(&masked).map_err(|e| CarError::File {
+    let parsed: CarFile = toml::from_str(&masked).map_err(|e| CarError::File {
         file: file.to_string(),
         message: e.to_string().trim_end().to_string(),
     })?;
-    if let Err(problems) = parsed.validate() {
-        let first: &Problem = &problems.0[0];
+    let problems = parsed.problems();
+    if let Some(first) = problems.first() {
         let line = key_line(text, doc.get_ref(), &first.name);
         let mut message = first.requirement.to_string();
-        if problems.0.len() > 1 {
-            let rest: Vec<String> = problems.0[1..].iter().map(|p| p.to_string()).collect();
+        if problems.len() > 1 {
+            let rest: Vec<String> = problems[1..].iter().map(|p| p.to_string()).collect();
             message.push_str(&format!("; also {}", rest.join("; ")));
         }
         return Err(CarError::Entry {
@@ -212,7 +338,8 @@ pub fn from_str(text: &str, file: &str, dir: &Path) -> Result<Car, CarError> {
         name: Path::new(file)
             .file_stem()
             .map_or("car".into(), |s| s.to_string_lossy().into_owned()),
-        params: parsed,
+        params: parsed.cosim(),
+        driver: parsed.driver,
         machine_map: None,
     };
     for e in extras {

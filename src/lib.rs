@@ -10,6 +10,7 @@ pub mod blend;
 pub mod bound;
 pub mod car;
 pub mod cosim;
+pub mod driver;
 pub mod items;
 pub mod machine;
 pub mod numeric;

@@ -415,9 +415,9 @@ mod tests {
     #[test]
     fn the_shipped_table_i_file_equals_the_defaults() {
         let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("params/table_i.toml");
-        let p: Params = load(&path).unwrap();
+        let car = crate::car::load(&path).unwrap();
         assert_eq!(
-            p,
+            car.params.ev,
             Params::default(),
             "regenerate with `regenblend params > params/table_i.toml`"
         );

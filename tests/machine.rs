@@ -782,20 +782,21 @@ fn parameters_round_trip_through_toml_and_json() {
 
 #[test]
 fn table_i_parameter_file_equals_the_defaults() {
-    // Table I is the default set, and a parameter file in params/ holds it.
+    // Table I is the default car, and the car file in params/ holds it (every entry).
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("params/table_i.toml");
     assert!(
         path.exists(),
-        "{} is missing: Table I ships as a parameter file",
+        "{} is missing: Table I ships as a car file",
         path.display()
     );
-    let p: Params = params::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let car = regenblend::car::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
-        p,
-        Params::default(),
+        car.params,
+        regenblend::cosim::CoSimParams::default(),
         "{} differs from Table I",
         path.display()
     );
+    assert_eq!(car.driver, regenblend::driver::DriverParams::default());
 }
 
 #[test]

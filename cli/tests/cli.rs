@@ -1,7 +1,7 @@
 //! The command-line tool end to end: its outputs parse, its errors are clear, and the
 //! parallel sweep gives the same numbers on any number of threads.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn cli() -> Command {
@@ -19,9 +19,16 @@ fn params_template_reads_back_as_the_defaults() {
     let out = cli().arg("params").output().unwrap();
     assert!(out.status.success());
     let text = String::from_utf8(out.stdout).unwrap();
-    let p: regenblend::params::Params =
-        regenblend::params::from_str(&text, "template.toml").unwrap();
-    assert_eq!(p, regenblend::params::Params::default());
+    let car = regenblend::car::from_str(&text, "template.toml", Path::new(".")).unwrap();
+    assert_eq!(car.params, regenblend::cosim::CoSimParams::default());
+    assert_eq!(car.driver, regenblend::driver::DriverParams::default());
+    // Every entry says what it is: a unit and bounds, its items, or why it is no FMU
+    // parameter.
+    for line in text.lines() {
+        if line.contains(" = ") && !line.starts_with('#') && !line.starts_with("name = ") {
+            assert!(line.contains("  # "), "no comment: {line}");
+        }
+    }
 }
 
 #[test]

@@ -13,7 +13,7 @@ use std::time::Instant;
 /// P1–P6 of the car's machine: solved exactly for an IPM, read off the map for a measured
 /// one.
 pub fn curves_of(car: &Car, speeds: usize) -> BoundaryCurves {
-    let p = &car.params;
+    let p = &car.params.ev;
     match car.map() {
         Some(map) => map_boundary_curves(&map.loss_map(&p.battery, None), speeds),
         None => boundary_curves(&Machine::new(p.machine, p.battery), speeds),

@@ -50,11 +50,7 @@ pub fn load(path: &Path) -> Result<(CoSimParams, MapBytes), CliError> {
         }
         None => None,
     };
-    let set = CoSimParams {
-        ev: car.params,
-        ..CoSimParams::default()
-    };
-    Ok((set, map))
+    Ok((car.params, map))
 }
 
 /// "name = value" of every parameter whose start value differs from the default FMU's.

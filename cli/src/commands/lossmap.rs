@@ -11,7 +11,7 @@ use std::time::Instant;
 
 pub fn lossmap(car: &Car, torque_step: f64, speed_step: f64, out: &Path) -> Result<(), CliError> {
     make_dir(out)?;
-    let params = &car.params;
+    let params = &car.params.ev;
     let m = Machine::new(params.machine, params.battery);
     let t0 = Instant::now();
     let map = match car.map() {

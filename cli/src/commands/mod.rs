@@ -11,12 +11,11 @@ mod sensitivity;
 mod study;
 mod sweep;
 mod system;
+mod template;
 
 use clap::{Parser, Subcommand};
 use items::{parser, value_name};
-use regenblend::axle::AxleParams;
 use regenblend::blend::{BrakedAxle, FrictionMode, LossModel, StrategyIvReading};
-use regenblend::cosim::CoSimParams;
 use regenblend::params::{self, ForceAtStandstill};
 use std::path::PathBuf;
 
@@ -57,25 +56,26 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
-    /// Every schedule × strategy: Table III beside the paper, study.csv, sensitivity to
-    /// each open modelling choice, and operating-point plots (Fig. 4).
+    /// Every schedule × strategy: Wh/mile, regenerated and friction energy (for the paper's
+    /// car under the paper's preset, Table III beside it), study.csv, sensitivity to each
+    /// open modelling choice, and the operating-point plots (Fig. 4). The options below
+    /// override the car file's.
     Study {
-        #[arg(long, value_parser = parser::<LossModel>(), default_value = value_name(LossModel::Table))]
-        loss_model: LossModel,
-        #[arg(long, value_parser = parser::<StrategyIvReading>(), default_value = value_name(StrategyIvReading::RegionOnly))]
-        iv_reading: StrategyIvReading,
+        #[arg(long, value_parser = parser::<LossModel>())]
+        loss_model: Option<LossModel>,
+        #[arg(long, value_parser = parser::<StrategyIvReading>())]
+        iv_reading: Option<StrategyIvReading>,
         /// The eq (10) force at rest: as written (rolling, and the inertia of launch and stop
-        /// samples, at ω = 0), or zero. Default: the parameter set's (as written).
+        /// samples, at ω = 0), or zero.
         #[arg(long, value_parser = parser::<ForceAtStandstill>())]
         force_at_standstill: Option<ForceAtStandstill>,
         /// Which wheels the machine brakes: all, or the rear axle under the seed 001 optimiser.
-        #[arg(long, value_parser = parser::<BrakedAxle>(), default_value = value_name(BrakedAxle::AllWheels))]
-        braked_axle: BrakedAxle,
+        #[arg(long, value_parser = parser::<BrakedAxle>())]
+        braked_axle: Option<BrakedAxle>,
         /// With the rear axle: friction blended by wire, or a fixed share of the demand.
-        #[arg(long, value_parser = parser::<FrictionMode>(), default_value = value_name(FrictionMode::BlendedByWire))]
-        friction_mode: FrictionMode,
-        /// Rear-axle parameter file (TOML/JSON) for --braked-axle rear-axle; default
-        /// params/axle_fsae.toml values.
+        #[arg(long, value_parser = parser::<FrictionMode>())]
+        friction_mode: Option<FrictionMode>,
+        /// Rear-axle parameter file (TOML/JSON) in place of the car file's [axle].
         #[arg(long)]
         axle_params: Option<PathBuf>,
         /// Also write the rows as JSON here.
@@ -117,7 +117,8 @@ enum Command {
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
-    /// Print the parameter set in force (Table I unless --params) as TOML, a template to edit.
+    /// Print the car file in force (Table I unless --params) with every entry, its unit and
+    /// bounds in a comment: a template to edit.
     Params,
     /// Pack a parameterised FMU: the binaries of a packed RegenBlend.fmu, and
     /// modelDescription.xml start values, resources/params.toml and the loss map all from
@@ -167,13 +168,13 @@ enum Command {
 pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     // --params is the car file (the Table I car without it).
     let car = || io::load_car(cli.params.as_deref());
-    let table_i = || car().map(|c| c.params);
+    let table_i = || car().map(|c| c.params.ev);
     let no_map =
         |what: &'static str| -> Result<regenblend::params::Params, crate::error::CliError> {
             let c = car()?;
             match c.machine_map {
                 Some(_) => Err(crate::error::CliError::MissingArgument(what)),
-                None => Ok(c.params),
+                None => Ok(c.params.ev),
             }
         };
     match cli.command {
@@ -194,24 +195,18 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             no_sensitivity,
             out,
         } => {
-            let axle = match axle_params {
-                Some(p) => params::load(&p)?,
-                None => AxleParams::default(),
-            };
             let car = car()?;
-            let mut ev = car.params;
-            if let Some(f) = force_at_standstill {
-                ev.options.force_at_standstill = f;
+            let mut model = car.params;
+            if let Some(p) = axle_params {
+                model.axle = params::load(&p)?;
             }
-            let model = CoSimParams {
-                ev,
-                loss_model,
-                strategy_iv_reading: iv_reading,
-                braked_axle,
-                friction_mode,
-                axle,
-                ..CoSimParams::default()
-            };
+            if let Some(f) = force_at_standstill {
+                model.ev.options.force_at_standstill = f;
+            }
+            model.loss_model = loss_model.unwrap_or(model.loss_model);
+            model.strategy_iv_reading = iv_reading.unwrap_or(model.strategy_iv_reading);
+            model.braked_axle = braked_axle.unwrap_or(model.braked_axle);
+            model.friction_mode = friction_mode.unwrap_or(model.friction_mode);
             study::study_cmd(&car, &model, json.as_deref(), !no_sensitivity, &out)?
         }
         Command::Demand {
@@ -238,7 +233,7 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             loss_model,
             &out,
         )?,
-        Command::Params => print!("{}", params::to_toml(&table_i()?)),
+        Command::Params => print!("{}", template::car_template(&car()?)),
         Command::Fmu { from, out } => fmu::fmu(cli.params.as_deref(), from.as_deref(), &out)?,
         Command::System { from, out } => {
             system::system(cli.params.as_deref(), from.as_deref(), &out)?

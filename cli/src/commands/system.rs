@@ -27,9 +27,12 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
     ))?;
     make_dir(out)?;
     let (set, map) = load(car_path)?;
-    let name = regenblend::car::load(car_path)
-        .map(|c| c.name)
-        .unwrap_or_else(|_| "car".into());
+    // A car file also names the car and its driver (an FMU parameter file neither).
+    let car = regenblend::car::load(car_path).ok();
+    let name = car
+        .as_ref()
+        .map_or_else(|| "car".into(), |c| c.name.clone());
+    let driver = car.map_or_else(Default::default, |c| c.driver);
     let mut fmi2 = Vec::new();
     for file in ["RegenBlend.fmu", "RegenBlend-fmi3.fmu"] {
         let (bytes, _) = pack_regenblend(&set, &map, &template(from, file)?)?;
@@ -42,6 +45,7 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
     let vehicle_params = VehicleFmuParams {
         vehicle: set.ev.vehicle,
         options: set.ev.options,
+        driver,
         ..VehicleFmuParams::default()
     };
     let vehicle_template = template(from, "RegenBlendVehicle.fmu")?;
