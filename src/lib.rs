@@ -9,6 +9,7 @@ pub mod axle;
 pub mod blend;
 pub mod bound;
 pub mod car;
+pub mod check;
 pub mod cosim;
 pub mod driver;
 pub mod items;

@@ -115,3 +115,69 @@ fn sweep_is_identical_on_one_and_two_threads() {
     // 2 gear ratios × 1 resistance × 5 schedules × 5 strategies, plus the header.
     assert_eq!(one.lines().count(), 1 + 2 * 5 * 5);
 }
+
+/// `regenblend check` of a car file: stdout and stderr.
+fn check(name: &str, car: &str) -> (bool, String, String) {
+    let d = temp_dir(name);
+    let f = d.join("car.toml");
+    std::fs::write(&f, car).unwrap();
+    let out = cli().arg("check").arg(&f).output().unwrap();
+    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
+    (out.status.success(), text(out.stdout), text(out.stderr))
+}
+
+#[test]
+fn check_prints_the_figures_and_the_schedules_the_car_cannot_follow() {
+    let (ok, out, err) = check("check-table-i", "");
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("top speed at the wheels        155.5 km/h"),
+        "{out}"
+    );
+    assert!(out.contains("us06") && out.contains("73"), "{out}");
+    // Nothing implausible in Table I; the US06 beyond P1 is said on stderr, not stdout.
+    assert!(!err.contains("outside the plausible"), "{err}");
+    assert!(
+        err.contains("does not follow US06: 73 samples beyond P1"),
+        "{err}"
+    );
+    assert!(!out.contains("warning"), "{out}");
+    // A gear that caps the car at 26 m/s: the fast schedules are beyond its top speed.
+    let (ok, out, err) = check("check-slow", "[vehicle]\ngear_ratio = 13.5\n");
+    assert!(ok, "{err}");
+    assert!(
+        out.contains("top speed at the wheels         93.6 km/h"),
+        "{out}"
+    );
+    assert!(
+        err.contains("does not follow US06") && err.contains("above the car's 93.6 km/h"),
+        "{err}"
+    );
+}
+
+#[test]
+fn check_names_the_likely_cause_of_implausible_values() {
+    for (car, needle) in [
+        (
+            "[vehicle]\nmass_kg = 1850000.0\n",
+            "vehicle.mass_kg = 1850000 is outside the plausible 100..60000: a mass in grams?",
+        ),
+        (
+            "[machine]\nrotor_flux_wb = 235.0\n",
+            "machine.rotor_flux_wb = 235 is outside the plausible 0.005..2: a flux in mWb?",
+        ),
+        (
+            "[battery]\ncharge_capacity_c = 67.5\n",
+            "battery.charge_capacity_c = 67.5 is outside the plausible 36000..3600000: a charge in Ah?",
+        ),
+    ] {
+        let (_, _, err) = check("check-implausible", car);
+        assert!(err.contains(&format!("warning: {needle}")), "{needle}\n{err}");
+    }
+    // Inductances in mH: warned of, whatever the machine then does.
+    let (_, _, err) = check(
+        "check-mh",
+        "[machine]\nd_inductance_h = 0.5841\nq_inductance_h = 0.6039\n",
+    );
+    assert!(err.contains("machine.d_inductance_h = 0.5841 is outside the plausible 0.00001..0.05: an inductance in mH?"), "{err}");
+}

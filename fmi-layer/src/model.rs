@@ -149,6 +149,12 @@ pub trait FmuModel: Clone + 'static {
     }
     /// A new model, parameters read from the FMU's resources folder.
     fn instantiate(resource_dir: Option<&Path>) -> Result<Self, Self::Error>;
+    /// What the instantiated model warns of before it runs (values outside physical
+    /// plausibility, say): each logged as a warning by the instantiation, which succeeds.
+    /// Default: nothing.
+    fn instantiation_warnings(&self) -> Vec<String> {
+        Vec::new()
+    }
     /// Checks the parameter set as a whole (after individual values were accepted).
     fn check_parameters(&self) -> Result<(), Self::Error>;
     /// Checks the rules each parameter value must meet on its own, leaving out those that

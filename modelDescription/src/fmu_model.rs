@@ -184,6 +184,15 @@ impl FmuModel for RegenBlend {
         Ok(model_)
     }
 
+    /// The parameters outside physical plausibility, each with its likely cause
+    /// (`regenblend::check::plausibility`, what `regenblend check` warns of).
+    fn instantiation_warnings(&self) -> Vec<String> {
+        regenblend::check::plausibility(&self.params)
+            .iter()
+            .map(|w| w.to_string())
+            .collect()
+    }
+
     fn check_parameters(&self) -> Result<(), ModelError> {
         self.params.validate().map_err(ModelError::Parameters)
     }

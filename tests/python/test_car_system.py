@@ -123,3 +123,19 @@ def test_the_master_warns_of_an_overriding_parameter_set_and_of_disagreeing_fmus
     text = [str(w.message) for w in caught]
     assert any("RegenBlend.vehicle.wheel_radius = 0.316 but Vehicle.vehicle.wheel_radius = 0.34"
                in t for t in text), text
+
+
+def test_the_fmu_logs_implausible_values_at_instantiation(tmp_path):
+    # A mass in grams: `regenblend check`'s warning, logged by fmi2Instantiate, which succeeds.
+    (tmp_path / "grams.toml").write_text("[vehicle]\nmass_kg = 1850000.0\n")
+    fmu = tmp_path / "Grams.fmu"
+    r = subprocess.run([str(CLI), "--params", str(tmp_path / "grams.toml"), "fmu", "--out",
+                        str(fmu)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    from fmpy import simulate_fmu
+    messages = []
+    simulate_fmu(str(fmu), stop_time=1.0, output_interval=1.0,
+                 logger=lambda *a: messages.append((a[-3], a[-1])))
+    text = [(status, m.decode() if isinstance(m, bytes) else str(m)) for status, m in messages]
+    assert any("fmi2Instantiate: vehicle.mass_kg = 1850000 is outside the plausible 100..60000: "
+               "a mass in grams?" in m for _, m in text), text

@@ -2,6 +2,7 @@
 
 mod axle;
 mod boundaries;
+mod check;
 mod demand;
 mod fmu;
 mod io;
@@ -116,6 +117,13 @@ enum Command {
         loss_model: LossModel,
         #[arg(long, default_value = "out")]
         out: PathBuf,
+    },
+    /// The figures to check before a run (top speed, peak torque and power at the wheels,
+    /// the regenerative envelope, the battery's limits, whether the car follows each
+    /// schedule) on stdout, and every implausible value with its likely cause on stderr.
+    Check {
+        /// The car file (or give it as --params).
+        car: Option<PathBuf>,
     },
     /// Print the car file in force (Table I unless --params) with every entry, its unit and
     /// bounds in a comment: a template to edit.
@@ -233,6 +241,10 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             loss_model,
             &out,
         )?,
+        Command::Check { car: file } => {
+            let path = file.or(cli.params.clone());
+            check::check(&io::load_car(path.as_deref())?)?
+        }
         Command::Params => print!("{}", template::car_template(&car()?)),
         Command::Fmu { from, out } => fmu::fmu(cli.params.as_deref(), from.as_deref(), &out)?,
         Command::System { from, out } => {

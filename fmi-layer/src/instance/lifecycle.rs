@@ -168,6 +168,12 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
             Ok(m) => m,
             Err(e) => return fail(InstantiateError::Model(e.to_string())),
         };
+        let status = Status::Warning;
+        if logging.logs(status) {
+            for w in model.instantiation_warnings() {
+                sink.message(status, category_of(status), &format!("{function}: {w}"));
+            }
+        }
         let states = StateSlot::all(info);
         Ok(Self {
             name: name.to_string(),
