@@ -3,6 +3,7 @@
 //!
 //! ```toml
 //! name = "Example EV"          # plot titles, descriptions
+//! preset = "physical"          # or "paper": seed 000's literal readings of [options]
 //! strategy = "optimal"         # the braking strategy (seed 000 Table II, or optimal)
 //! [vehicle]                    # mass, drag, wheel, gear … (eqs 10-11)
 //! mass_kg = 1850.0
@@ -27,7 +28,7 @@ use crate::cosim::{CoSimParams, LossModel, MotoringLimit, SocPolicy, StrategyIvR
 use crate::driver::DriverParams;
 use crate::machine::{MapError, MeasuredMap};
 use crate::params::{
-    BatteryParams, MachineParams, ModelOptions, Params, Problem, Validate, VehicleParams,
+    BatteryParams, MachineParams, ModelOptions, Params, Preset, Problem, Validate, VehicleParams,
 };
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -59,6 +60,8 @@ impl Default for ModelChoices {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct CarFile {
+    /// The readings of the open modelling choices the `[options]` left out take.
+    pub preset: Preset,
     pub strategy: Strategy,
     pub vehicle: VehicleParams,
     pub machine: MachineParams,
@@ -79,6 +82,7 @@ impl CarFile {
     /// The file of a parameter set and a driver.
     pub fn of(p: &CoSimParams, driver: &DriverParams) -> Self {
         Self {
+            preset: Preset::of(&p.ev.options).unwrap_or_default(),
             strategy: p.strategy,
             vehicle: p.ev.vehicle,
             machine: p.ev.machine,
@@ -314,10 +318,20 @@ pub fn from_str(text: &str, file: &str, dir: &Path) -> Result<Car, CarError> {
         value: None,
         message,
     };
-    let parsed: CarFile = toml::from_str(&masked).map_err(|e| CarError::File {
+    let mut parsed: CarFile = toml::from_str(&masked).map_err(|e| CarError::File {
         file: file.to_string(),
         message: e.to_string().trim_end().to_string(),
     })?;
+    // The options the file leaves out take its preset's readings.
+    let preset = parsed.preset.options();
+    let given = |key: &str| key_line(text, doc.get_ref(), &format!("options.{key}")).is_some();
+    let o = &mut parsed.options;
+    if !given("gear_loss_when_braking") {
+        o.gear_loss_when_braking = preset.gear_loss_when_braking;
+    }
+    if !given("force_at_standstill") {
+        o.force_at_standstill = preset.force_at_standstill;
+    }
     let problems = parsed.problems();
     if let Some(first) = problems.first() {
         let line = key_line(text, doc.get_ref(), &first.name);

@@ -146,13 +146,13 @@ crate::items! {
     /// force is negative (braking). When driving, T = r_w F / (ξ η) in every case.
     #[derive(Default)]
     pub enum GearLossWhenBraking: "GearLossWhenBraking", "How the gear efficiency enters eq (11) for braking wheel forces" {
-        /// Eq (11) as written: T = r_w F / (ξ η) for either sign of F. Default, because it is
-        /// what the paper writes and so what Table III was computed with, as far as we can tell.
-        /// Physically it makes the machine absorb more braking torque than the wheels deliver.
-        #[default]
-        Divide = "divide", "T = r_w F / (xi eta), eq (11) as written",
+        /// Eq (11) as written: T = r_w F / (ξ η) for either sign of F, what Table III was
+        /// computed with as far as we can tell ([`Preset::Paper`]). It makes the machine
+        /// absorb more braking torque than the wheels deliver: energy from nowhere.
+        Divide = "divide", "T = r_w F / (xi eta), eq (11) as written (the paper's preset)",
         /// T = r_w F η / ξ when F < 0: the gear loses power on the way back to the machine, as
-        /// physics would have it.
+        /// physics would have it. Default.
+        #[default]
         Multiply = "multiply", "T = r_w F eta / xi: the gear loses power on the way to the machine",
     }
 }
@@ -165,14 +165,55 @@ crate::items! {
         /// Eq (10) as written at every sample: at rest F = c_r m_v g + δ_m m_v dv/dt, the
         /// rolling term (a standing torque at ω = 0) plus, at the sample that starts a launch or
         /// ends a stop, the inertia the difference scheme gives there. The machine then
-        /// carries torque at ω = 0 and its copper loss i²R is drawn from the battery. Default:
-        /// what the paper writes, and it fits the paper's strategy gaps better (docs/modelling.md).
-        #[default]
+        /// carries torque at ω = 0 and its copper loss i²R is drawn from the battery: what the
+        /// paper writes, and it fits the paper's strategy gaps better ([`Preset::Paper`];
+        /// docs/modelling.md).
         AsWritten = "as_written",
-            "eq (10) as written: the rolling force, held by the machine at zero speed",
-        /// No force at rest: a vehicle at rest needs no tractive force, and the launch and stop
-        /// samples lose their inertial term too.
+            "eq (10) as written: the rolling force, held by the machine at zero speed (the paper's preset)",
+        /// No force at rest: a vehicle at rest needs no tractive force (static friction holds
+        /// it), and the launch and stop samples lose their inertial term too. Default.
+        #[default]
         ZeroAtRest = "zero_at_rest", "no force at rest",
+    }
+}
+
+crate::items! {
+    /// Which readings of the open modelling choices a car takes: the physical ones, or the
+    /// paper's literal ones (to reproduce seed 000's Table III). A car file's entries override
+    /// its preset's.
+    #[derive(Default)]
+    pub enum Preset: "Preset", "The readings of the open modelling choices: physical, or seed 000's literal ones" {
+        /// Every choice its physical reading: the gear loses power on the way to the machine
+        /// when braking, no force at rest. Default.
+        #[default]
+        Physical = "physical", "the physical readings (default)",
+        /// Seed 000 as written: eq (11) divides by the gear efficiency when braking, eq (10)
+        /// holds at rest; what the Table III study runs.
+        Paper = "paper", "seed 000's literal readings, for its Table III",
+    }
+}
+
+impl Preset {
+    /// The modelling options of the preset (the rest at their defaults).
+    pub fn options(self) -> ModelOptions {
+        match self {
+            Preset::Physical => ModelOptions::default(),
+            Preset::Paper => ModelOptions {
+                gear_loss_when_braking: GearLossWhenBraking::Divide,
+                force_at_standstill: ForceAtStandstill::AsWritten,
+                ..ModelOptions::default()
+            },
+        }
+    }
+
+    /// The preset whose readings `o` takes (the choices a preset sets: the gear loss when
+    /// braking and the force at rest), if any.
+    pub fn of(o: &ModelOptions) -> Option<Preset> {
+        <Preset as crate::items::Items>::ALL.iter().copied().find(|p| {
+            let q = p.options();
+            (q.gear_loss_when_braking, q.force_at_standstill)
+                == (o.gear_loss_when_braking, o.force_at_standstill)
+        })
     }
 }
 
@@ -186,9 +227,10 @@ pub struct ModelOptions {
     pub gravity_m_s2: f64,
     /// dv/dt scheme for eq (10). Default central difference.
     pub derivative_scheme: DerivativeScheme,
-    /// Gear efficiency in eq (11) when braking. Default: divide, as eq (11) is written.
+    /// Gear efficiency in eq (11) when braking. Default: multiply, the physical reading
+    /// (the paper's preset divides, as eq (11) is written).
     pub gear_loss_when_braking: GearLossWhenBraking,
-    /// The eq (10) force at rest. Default: eq (10) as written.
+    /// The eq (10) force at rest. Default: none (the paper's preset: eq (10) as written).
     pub force_at_standstill: ForceAtStandstill,
 }
 
@@ -198,8 +240,8 @@ impl Default for ModelOptions {
             air_density_kg_m3: 1.2,
             gravity_m_s2: 9.81,
             derivative_scheme: DerivativeScheme::Central,
-            gear_loss_when_braking: GearLossWhenBraking::Divide,
-            force_at_standstill: ForceAtStandstill::AsWritten,
+            gear_loss_when_braking: GearLossWhenBraking::Multiply,
+            force_at_standstill: ForceAtStandstill::ZeroAtRest,
         }
     }
 }
@@ -212,6 +254,23 @@ pub struct Params {
     pub battery: BatteryParams,
     pub vehicle: VehicleParams,
     pub options: ModelOptions,
+}
+
+impl Params {
+    /// Table I under the paper's literal readings ([`Preset::Paper`]): seed 000's car as the
+    /// paper computes it, what its Table III is compared with.
+    pub fn paper() -> Self {
+        Self {
+            options: Preset::Paper.options(),
+            ..Self::default()
+        }
+    }
+
+    /// Whether this is seed 000's car under the paper's preset (Table I, the paper's
+    /// readings): the one car Table III is compared for.
+    pub fn is_paper_car(&self) -> bool {
+        *self == Self::paper()
+    }
 }
 
 /// A parameter file that could not be used, with the file and the reason.
@@ -404,6 +463,19 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_presets_differ_in_the_two_readings_the_paper_takes_literally() {
+        let (physical, paper) = (Preset::Physical.options(), Preset::Paper.options());
+        assert_eq!(physical, ModelOptions::default());
+        assert_eq!(physical.gear_loss_when_braking, GearLossWhenBraking::Multiply);
+        assert_eq!(physical.force_at_standstill, ForceAtStandstill::ZeroAtRest);
+        assert_eq!(paper.gear_loss_when_braking, GearLossWhenBraking::Divide);
+        assert_eq!(paper.force_at_standstill, ForceAtStandstill::AsWritten);
+        assert_eq!(Preset::of(&paper), Some(Preset::Paper));
+        assert_eq!(Preset::of(&physical), Some(Preset::Physical));
+        assert!(Params::paper().is_paper_car() && !Params::default().is_paper_car());
+    }
+
+    #[test]
     fn toml_and_json_round_trip_equal_the_defaults() {
         let p = Params::default();
         let t: Params = from_str(&to_toml(&p), "p.toml").unwrap();
@@ -418,7 +490,7 @@ mod tests {
         let car = crate::car::load(&path).unwrap();
         assert_eq!(
             car.params.ev,
-            Params::default(),
+            Params::paper(),
             "regenerate with `regenblend params > params/table_i.toml`"
         );
     }

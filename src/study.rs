@@ -173,8 +173,8 @@ pub fn run_study(
     Ok(rows)
 }
 
-/// Table III beside ours: one line per schedule, Wh/mile per strategy with the paper's
-/// figure and the difference in %.
+/// Wh/mile per schedule and strategy; where a row has the paper's figure (the paper's car
+/// under its preset), Table III beside ours with the difference in %.
 pub fn format_table(rows: &[StudyRow]) -> String {
     let mut out = String::new();
     let mut schedules: Vec<&str> = Vec::new();
@@ -192,9 +192,15 @@ pub fn format_table(rows: &[StudyRow]) -> String {
         }
         v
     };
+    let paper = rows.iter().any(|r| r.paper_wh_per_mile.is_some());
     out.push_str(&format!("{:<8}", "Wh/mile"));
     for s in &strategies {
-        out.push_str(&format!(" | {:>26}", format!("{s}: ours (paper, Δ%)")));
+        let head = if paper {
+            format!("{s}: ours (paper, Δ%)")
+        } else {
+            s.to_string()
+        };
+        out.push_str(&format!(" | {head:>26}"));
     }
     out.push('\n');
     for sched in &schedules {

@@ -189,8 +189,12 @@ mod tests {
     use super::*;
     use crate::schedule::builtin;
 
+    /// Table I under the paper's preset (eq 10 as written at rest, eq 11 dividing).
     fn table_i() -> (VehicleParams, ModelOptions) {
-        (VehicleParams::default(), ModelOptions::default())
+        (
+            VehicleParams::default(),
+            crate::params::Preset::Paper.options(),
+        )
     }
 
     fn close(a: f64, b: f64, rel: f64) -> bool {
@@ -230,7 +234,7 @@ mod tests {
                 brake_force_n: -f
             }
         );
-        // Eq (10) as written (default) at rest: c_r m g idle, plus inertia at a launch
+        // Eq (10) as written (the paper's preset) at rest: c_r m g idle, plus inertia at a launch
         // (1.04 · 1653.8 · 1.5 = 2579.928 N) or a stop.
         let rolling = 0.0069 * 1653.8 * 9.81;
         let idle = wheel_demand(&v, &o, 0.0, 0.0);

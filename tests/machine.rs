@@ -782,7 +782,7 @@ fn parameters_round_trip_through_toml_and_json() {
 
 #[test]
 fn table_i_parameter_file_equals_the_defaults() {
-    // Table I is the default car, and the car file in params/ holds it (every entry).
+    // Table I under the paper's preset is the car file in params/ (every entry).
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("params/table_i.toml");
     assert!(
         path.exists(),
@@ -792,8 +792,8 @@ fn table_i_parameter_file_equals_the_defaults() {
     let car = regenblend::car::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(
         car.params,
-        regenblend::cosim::CoSimParams::default(),
-        "{} differs from Table I",
+        regenblend::cosim::CoSimParams::paper(),
+        "{} differs from Table I under the paper's preset",
         path.display()
     );
     assert_eq!(car.driver, regenblend::driver::DriverParams::default());

@@ -16,8 +16,9 @@ use std::sync::OnceLock;
 /// The schedules of Table III.
 const SCHEDULES: [&str; 4] = ["udds", "ftp", "us06", "nycc"];
 
+/// Table I under the paper's preset: the study Table III is compared with.
 fn params() -> Params {
-    Params::default()
+    Params::paper()
 }
 
 /// The co-simulation model the study drives, prepared, per loss model.
@@ -564,7 +565,7 @@ fn extrapolated_motoring_costs_more_and_exact_and_table_agree_in_that_mode() {
 
 #[test]
 fn eq_10_at_rest_puts_copper_loss_on_the_battery_at_zero_speed() {
-    // The default applies eq (10) as written at every sample. At rest the machine then
+    // The paper's preset applies eq (10) as written at every sample. At rest the machine then
     // carries the rolling torque, and at a launch or stop sample the inertia the central
     // difference gives there (dv/dt ≠ 0 at v = 0), at ω = 0: no shaft power, but copper
     // loss drawn from the battery. "ω = 0 there, so no energy total changes" (the old

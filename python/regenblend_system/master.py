@@ -101,16 +101,19 @@ class Master:
             return a == b
 
     def _warn_overridden(self):
-        """Warns (stderr) for every parameter the SSP's bindings set to another value than
-        the FMU inside carries: a parameterised FMU put into an SSP runs the SSP's values."""
-        for name, value in self.parameters.items():
+        """Warns (stderr) for every parameter the SSP's parameter set (an SSV file) sets to
+        another value than the FMU inside carries: a parameterised FMU put into an SSP runs
+        the SSP's values. (An SSD's own inline binding, a variant's schedule, is its point.)"""
+        for name, p in self.system.parameters.items():
+            if p.source is None:
+                continue
+            value = self.parameters[name]
             comp, var = name.split(".", 1)
             start = self._start(comp, var)
             if start is not None and not self._same(start, value):
-                warnings.warn(f"{comp}: its FMU carries {var} = {start:g}, the SSP's parameter "
-                              f"binding overrides it with {value}" if isinstance(start, float)
-                              else f"{comp}: its FMU carries {var} = {start}, the SSP's "
-                              f"parameter binding overrides it with {value}", stacklevel=3)
+                shown = f"{start:g}" if isinstance(start, float) else start
+                warnings.warn(f"{comp}: its FMU carries {var} = {shown}, the SSP's parameter "
+                              f"set {p.source} overrides it with {value}", stacklevel=3)
 
     def _warn_disagreeing(self):
         """Warns (stderr), naming both values, for every parameter of the same name that the

@@ -11,7 +11,7 @@ import tempfile
 import numpy as np
 from fmpy import read_model_description
 
-from regenblend_fmu import (Fmu, Instance, demand, drive, schedule, start_item, strategy_labels,
+from regenblend_fmu import (Fmu, Instance, demand, drive, items, schedule, start_item, strategy_labels,
                             wh_per_mile)
 
 __all__ = ["study", "demand", "resampled_demand", "run_regenblend"]
@@ -19,8 +19,12 @@ __all__ = ["study", "demand", "resampled_demand", "run_regenblend"]
 
 def study(cli, fmu_path, strategy=None):
     """`regenblend study`'s rows of `strategy` (a Strategy item of the FMU at `fmu_path`,
-    whose description gives the study's label; the FMU's default without), by schedule."""
+    by name or by its value as an SSV's ssv:Integer holds it, whose description gives the
+    study's label; the FMU's default without), by schedule."""
     md = read_model_description(str(fmu_path))
+    if isinstance(strategy, int):
+        by_value = {number: name for name, number in items(md, "Strategy").items()}
+        strategy = by_value[strategy]
     label = dict((item, label) for label, item in strategy_labels(md))[
         strategy or start_item(md, "strategy")]
     with tempfile.TemporaryDirectory() as tmp:

@@ -44,6 +44,7 @@ class Parameter:
     name: str        # hierarchical: Component.variable
     type: str        # Real, Integer, Boolean, String or Enumeration
     value: object    # float, int, bool or str (an enumeration's item name)
+    source: str = None  # the parameter set file it came from (None: inline in the SSD)
 
 
 @dataclass
@@ -103,7 +104,8 @@ def read_system(ssp_path, ssd="SystemStructure.ssd"):
                 for ps in b.findall("ssd:ParameterValues/ssv:ParameterSet", NS):
                     found.update(_parameter_set(ps))
             for name, p in found.items():
-                parameters[prefix + name] = Parameter(prefix + name, p.type, p.value)
+                parameters[prefix + name] = Parameter(prefix + name, p.type, p.value,
+                                                      b.get("source"))
     out = System(system.get("name"), ssd, components, connections, parameters)
     experiment = root.find("ssd:DefaultExperiment", NS)
     if experiment is not None:

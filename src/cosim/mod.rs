@@ -84,6 +84,14 @@ impl Default for CoSimParams {
 }
 
 impl CoSimParams {
+    /// The defaults with Table I under the paper's preset ([`crate::params::Params::paper`]).
+    pub fn paper() -> Self {
+        Self {
+            ev: crate::params::Params::paper(),
+            ..Self::default()
+        }
+    }
+
     /// What the blender is built from besides `ev` (the strategy is chosen per evaluation).
     pub fn blend_settings(&self) -> BlendSettings {
         BlendSettings {

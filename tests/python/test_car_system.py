@@ -115,7 +115,7 @@ def test_the_master_warns_of_an_overriding_parameter_set_and_of_disagreeing_fmus
         simulate(str(mixed), stop_time=1.0, record=RECORD)
     text = [str(w.message) for w in caught]
     assert any("RegenBlend: its FMU carries vehicle.gear_ratio = 9.1, the SSP's parameter "
-               "binding overrides it with 8.125" in t for t in text), text
+               "set resources/parameters.ssv overrides it with 8.125" in t for t in text), text
     # A shared quantity set for one FMU only: both values named.
     with pytest.warns(UserWarning) as caught:
         simulate(str(table_i), stop_time=1.0, record=RECORD,

@@ -14,7 +14,7 @@ FMI 2.0 and 3.0), each test skipping only where the engine's package cannot be i
 - The closed loop: RegenBlendVehicle.ssp (for libcosim a copy without its Enumeration
   connectors) over the UDDS at 0.1 s, Wh/mile pinned; both engines pass outputs after every
   FMU has stepped (Jacobi), so RegenBlend's torque reaches the vehicle one step late, where
-  `regenblend_system`'s master passes it within the step (236.85 Wh/mile).
+  `regenblend_system`'s master passes it within the step (244.96 Wh/mile).
 """
 
 import re
@@ -43,8 +43,8 @@ UDDS_S = 1369.0  # SystemStructure.ssd's DefaultExperiment stopTime
 # The outputs the vehicle and the energy figure use (every Real output is compared).
 OUTPUTS = ["machine.torque", "friction.torque_at_wheels", "battery.current", "energy.battery"]
 # Wh/mile of the closed loop over the UDDS at 0.1 s, as measured (see the module doc).
-WH_PER_MILE = {"libcosim": 233.93677293762318, "ecos": 233.93676361048966}
-MASTER_WH_PER_MILE = 236.85
+WH_PER_MILE = {"libcosim": 242.24333250811125, "ecos": 242.24339009197695}
+MASTER_WH_PER_MILE = 244.96
 MASS = "Vehicle.vehicle.mass"
 
 
@@ -411,9 +411,9 @@ def test_ecos_opens_only_systemstructure_ssd(ecos, tmp_path):
 @pytest.mark.parametrize("engine", ["libcosim", "ecos"])
 def test_the_closed_loop_wh_per_mile_in_each_engine(engine, request, enum_free_ssp):
     """The SSP over the UDDS at 0.1 s (libcosim: the Enumeration-free copy, the same
-    system): Wh/mile as measured today, 233.94 in both (they differ by 4e-8 relative: Ecos'
-    time is the sum of its steps, libcosim's whole nanoseconds), 2.9 below
-    `regenblend_system`'s 236.85, whose master passes RegenBlend's torque within the step."""
+    system): Wh/mile as measured today, 242.24 in both (they differ by 2e-7 relative: Ecos'
+    time is the sum of its steps, libcosim's whole nanoseconds), 2.7 below
+    `regenblend_system`'s 244.96, whose master passes RegenBlend's torque within the step."""
     request.getfixturevalue(engine)
     record = ["RegenBlend.energy.battery", "Vehicle.distance"]
     if engine == "libcosim":
@@ -422,5 +422,5 @@ def test_the_closed_loop_wh_per_mile_in_each_engine(engine, request, enum_free_s
         end = E.ecos_ssp(archive(SSP), STEP_S, UDDS_S, record)
     figure = wh_per_mile(end["RegenBlend.energy.battery"], end["Vehicle.distance"])
     assert figure == pytest.approx(WH_PER_MILE[engine], rel=1e-9), figure
-    assert round(figure, 2) == 233.94
-    assert MASTER_WH_PER_MILE - figure == pytest.approx(2.91, abs=0.01)
+    assert round(figure, 2) == 242.24
+    assert MASTER_WH_PER_MILE - figure == pytest.approx(2.72, abs=0.01)

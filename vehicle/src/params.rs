@@ -5,8 +5,7 @@
 //! `resources/params.toml` is [`VehicleFmuParams::default`] written as TOML and must list
 //! every field (see [`crate::fmu_model::missing_parameters`]).
 
-use regenblend::bound::{problems_within, Field, Fields};
-use regenblend::field;
+use regenblend::bound::problems_within;
 use regenblend::items::Items;
 use regenblend::params::{ModelOptions, Problem, Validate, VehicleParams};
 use regenblend::schedule::BUILTIN;
@@ -38,50 +37,7 @@ impl ScheduleChoice {
     }
 }
 
-/// The driver: a PI controller on the speed error with feed-forward of the schedule's
-/// acceleration through eq (10). Gains are per unit of inertial mass δ_m m_v, so the
-/// demanded force is F = F_ff + δ_m m_v (k_p e + k_i ∫e dt): with the actuator delivering
-/// the demand, the error obeys ë + k_p ė + k_i e = 0 (natural frequency √k_i, damping
-/// k_p / (2 √k_i)).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct DriverParams {
-    /// k_p, 1/s. Default 0.25: at the coarsest communication step users run (1 s, the
-    /// schedules' sample period) the sampled loop e[k+1] = (1 − k_p h) e[k] − … stays free of
-    /// sign-alternating modes even with one step of extra latency (k_p h ≤ 1/4), and the
-    /// error decays with a time constant of 4 s.
-    pub proportional_gain_per_s: f64,
-    /// k_i, 1/s². Default k_p²/4 = 0.015625: critical damping (no overshoot after the car
-    /// falls behind where the machine cannot deliver, e.g. US06 beyond P1).
-    pub integral_gain_per_s2: f64,
-    /// Communication steps between the demand leaving this FMU and the torque it causes
-    /// arriving back: 0 (default) when the master passes RegenBlend's outputs on within the
-    /// same communication point (it has direct feedthrough; the vehicle has none), 1 for a
-    /// master that reads every output only after `fmi2DoStep` (FMPy's `simulate_ssp`). The
-    /// feed-forward is taken over the step the demand will act on, and the anti-windup
-    /// compares the torque with the demand that caused it.
-    pub latency_steps: i32,
-    /// Back-calculation anti-windup (default true): while the torques deliver less (or
-    /// more) than the demand that caused them, the integral is bled by the shortfall over
-    /// δ_m m_v k_p (tracking time constant k_p / k_i), so it does not wind up where the car
-    /// cannot follow (the machine at P1).
-    pub anti_windup: bool,
-}
-
-/// Largest [`DriverParams::latency_steps`] accepted.
-pub const MAX_LATENCY_STEPS: i32 = 8;
-
-impl Default for DriverParams {
-    fn default() -> Self {
-        let kp = 0.25;
-        Self {
-            proportional_gain_per_s: kp,
-            integral_gain_per_s2: kp * kp / 4.0,
-            latency_steps: 0,
-            anti_windup: true,
-        }
-    }
-}
+pub use regenblend::driver::{DriverParams, MAX_LATENCY_STEPS};
 
 /// Everything the vehicle FMU reads from `resources/params.toml`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
@@ -106,30 +62,18 @@ impl VehicleFmuParams {
     }
 }
 
-impl Fields for DriverParams {
-    const FIELDS: &'static [Field<Self>] = &[
-        field!(proportional_gain_per_s: Positive),
-        field!(integral_gain_per_s2: NonNegative),
-    ];
-}
-
 impl Validate for VehicleFmuParams {
     fn problems(&self) -> Vec<Problem> {
         // The library's bounds of the vehicle and the options, as RegenBlend checks them.
-        let mut p: Vec<Problem> = problems_within(&self.vehicle, "vehicle")
+        problems_within(&self.vehicle, "vehicle")
             .chain(problems_within(&self.options, "options"))
-            .chain(problems_within(&self.driver, "driver"))
-            .collect();
-        let latency = self.driver.latency_steps;
-        if !(0..=MAX_LATENCY_STEPS).contains(&latency) {
-            p.push(Problem {
-                name: "driver.latency_steps".into(),
-                value: f64::from(latency),
-                requirement: "must be in 0..=8",
-                relative: false,
-            });
-        }
-        p
+            .chain(
+                self.driver
+                    .problems()
+                    .into_iter()
+                    .map(|p| p.within("driver")),
+            )
+            .collect()
     }
 }
 

@@ -32,14 +32,27 @@ pub fn sensitivity_table(params: &CoSimParams, schedules: &[Schedule]) -> Result
             "dv/dt backward",
             with(&|p| p.options.derivative_scheme = DerivativeScheme::Backward),
         ),
-        (
-            "force at rest: zero",
-            with(&|p| p.options.force_at_standstill = ForceAtStandstill::ZeroAtRest),
-        ),
-        (
-            "gear η multiplies when braking",
-            with(&|p| p.options.gear_loss_when_braking = GearLossWhenBraking::Multiply),
-        ),
+        // The other reading of each choice a preset sets.
+        match params.ev.options.force_at_standstill {
+            ForceAtStandstill::AsWritten => (
+                "force at rest: zero",
+                with(&|p| p.options.force_at_standstill = ForceAtStandstill::ZeroAtRest),
+            ),
+            ForceAtStandstill::ZeroAtRest => (
+                "force at rest: eq (10) as written",
+                with(&|p| p.options.force_at_standstill = ForceAtStandstill::AsWritten),
+            ),
+        },
+        match params.ev.options.gear_loss_when_braking {
+            GearLossWhenBraking::Divide => (
+                "gear η multiplies when braking",
+                with(&|p| p.options.gear_loss_when_braking = GearLossWhenBraking::Multiply),
+            ),
+            GearLossWhenBraking::Multiply => (
+                "gear η divides when braking (eq 11 as written)",
+                with(&|p| p.options.gear_loss_when_braking = GearLossWhenBraking::Divide),
+            ),
+        },
         (
             "air density 1.225 kg/m³",
             with(&|p| p.options.air_density_kg_m3 = 1.225),

@@ -37,8 +37,14 @@ pub fn study_cmd(
         .map(|n| schedule::builtin(n))
         .collect::<Result<_, _>>()?;
     let t0 = Instant::now();
-    let rows = study::run_study(&model, &schedules, &Strategy::ALL)?;
+    let mut rows = study::run_study(&model, &schedules, &Strategy::ALL)?;
     let run = t0.elapsed();
+    // Table III is seed 000's car under the paper's literal readings: compared with that
+    // car alone.
+    let paper_car = params.ev.is_paper_car() && car.map().is_none();
+    if !paper_car {
+        rows.iter_mut().for_each(|r| r.paper_wh_per_mile = None);
+    }
     let axle = match params.braked_axle {
         BrakedAxle::AllWheels => String::new(),
         BrakedAxle::RearAxle => format!(", rear axle, friction {:?}", params.friction_mode),
@@ -47,16 +53,33 @@ pub fn study_cmd(
         Some((path, _)) => format!("measured map {}", path.display()),
         None => "IPM dq parameters".into(),
     };
+    let preset = match regenblend::params::Preset::of(&params.ev.options) {
+        Some(p) => format!("the {} preset", p.item()),
+        None => "no preset".into(),
+    };
     println!(
-        "Drive-schedule study of {} (machine: {machine}; loss model {:?}, strategy IV reading {:?}{axle}); Wh/mile = ∫V_bat·i_bus dt / distance",
-        car.name, params.loss_model, params.strategy_iv_reading
+        "Drive-schedule study of {} (machine: {machine}; {preset}: gear loss when braking {}, \
+         force at rest {}; loss model {}, strategy IV reading {}{axle}); Wh/mile = ∫V_bat·i_bus dt / distance",
+        car.name,
+        params.ev.options.gear_loss_when_braking.item(),
+        params.ev.options.force_at_standstill.item(),
+        params.loss_model.item(),
+        params.strategy_iv_reading.item()
     );
     print!("{}", study::format_table(&rows));
-    println!(
-        "\nStrategy gaps, Wh/mile (force at rest: {:?})",
-        params.ev.options.force_at_standstill
-    );
-    print!("{}", study::format_gaps(&rows));
+    if paper_car {
+        println!(
+            "(seed 000's car under the paper's preset: Table III beside ours)\n\nStrategy gaps, \
+             Wh/mile (force at rest: {})",
+            params.ev.options.force_at_standstill.item()
+        );
+        print!("{}", study::format_gaps(&rows));
+    } else {
+        println!(
+            "(Table III of seed 000 is compared for its car under the paper's preset: \
+             regenblend --params params/table_i.toml study)"
+        );
+    }
     println!(
         "(model built in {:.1} ms; {} schedule × strategy runs in {:.1} ms)",
         build.as_secs_f64() * 1e3,

@@ -82,7 +82,21 @@ pub fn car_template(car: &Car) -> String {
         } else {
             format!("{section}.{key}")
         };
-        match comment(&path) {
+        let comment = if path == "preset" {
+            use regenblend::items::Items;
+            let items: Vec<&str> = regenblend::params::Preset::ALL
+                .iter()
+                .map(|p| p.item())
+                .collect();
+            Some(format!(
+                "one of {}; the readings the [options] left out take: the physical ones, or \
+                 seed 000's literal ones (its Table III)",
+                items.join(", ")
+            ))
+        } else {
+            comment(&path)
+        };
+        match comment {
             Some(c) => out.push_str(&format!("{line}  # {c}\n")),
             None => {
                 out.push_str(line);

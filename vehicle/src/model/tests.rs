@@ -93,10 +93,12 @@ fn the_wheel_force_of_a_torque_inverts_eq_11_for_both_gear_loss_options() {
 }
 
 /// The UDDS at step `h` with an actuator that delivers the demand up to `limit_n` of
-/// drive force: (largest lag, largest lead, largest |integral|, largest |∫e dt|), m/s
-/// and m.
+/// drive force, Table I under the paper's preset (docs/closed-loop.md's figures): (largest
+/// lag, largest lead, largest |integral|, largest |∫e dt|), m/s and m.
 fn limited_loop(limit_n: f64, h: f64, anti_windup: bool) -> (f64, f64, f64, f64) {
     let mut m = model(ScheduleChoice::Udds);
+    m.params.options = regenblend::params::Preset::Paper.options();
+    m.reset(0.0);
     m.params.driver.anti_windup = anti_windup;
     let (_, stop) = m.reference().span_s();
     let (mut lag, mut lead, mut integral, mut plain, mut sum) =
