@@ -33,7 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
-from regenblend_system import RECORD, Master, openloop, read_system, summary  # noqa: E402
+from regenblend_system import RECORD, Master, openloop, plot_run, read_system, summary  # noqa: E402
 from regenblend_fmu import SCHEDULES, wh_per_mile  # noqa: E402
 from regenblend_system.metrics import KMH  # noqa: E402
 
@@ -57,30 +57,6 @@ def fmpy_simulate_ssp(ssp, step, latency):
     return {"rms_error_kmh": float(np.sqrt(np.mean(e * e))), "max_error_kmh": float(np.abs(e).max()),
             "wh_per_mile": float(wh_per_mile(r["RegenBlend.energy.battery"][-1],
                                              r["Vehicle.distance"][-1]))}
-
-
-def plot(run, schedule, step, path):
-    t = run["time"]
-    fig, ax = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
-    ax[0].plot(t, run["Vehicle.reference_speed"] * KMH, "k", lw=1, label="schedule")
-    ax[0].plot(t, run["Vehicle.speed"] * KMH, "C0", lw=0.8, label="vehicle")
-    ax[0].set_ylabel("speed, km/h")
-    err = ax[0].twinx()
-    err.plot(t, run["Vehicle.speed_error"] * KMH, "C3", lw=0.6)
-    err.set_ylabel("speed error, km/h", color="C3")
-    ax[0].legend(loc="upper left")
-    ax[1].plot(t, run["RegenBlend.machine.torque"], "C0", lw=0.8, label="machine torque (shaft)")
-    ax[1].plot(t, -run["RegenBlend.friction.torque_at_wheels"], "C1", lw=0.8,
-               label="friction torque (wheels, negative = braking)")
-    ax[1].set_ylabel("torque, N·m")
-    ax[1].legend(loc="upper left")
-    ax[2].plot(t, run["RegenBlend.battery.current"], "C2", lw=0.8)
-    ax[2].set_ylabel("battery current, A")
-    ax[2].set_xlabel("time, s")
-    fig.suptitle(f"RegenBlendVehicle.ssp, {schedule.upper()}, closed loop, {step} s steps")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
 
 
 def main():
@@ -118,7 +94,10 @@ def main():
                          "difference_pct": 100.0 * (s["wh_per_mile"] / open_wh - 1.0),
                          "converged_open_loop_wh_per_mile": converged})
             if step == args.plot_step:
-                plot(run, schedule, step, out / f"system_{schedule}.png")
+                car = read_system(args.ssp).parameter_set
+                plot_run(run, f"{car}: {schedule.upper()}, closed loop "
+                         f"(RegenBlendVehicle.ssp), {step} s steps",
+                         out / f"system_{schedule}.png")
     with contextlib.redirect_stdout(io.StringIO()):
         jacobi = [(lat, fmpy_simulate_ssp(args.ssp, args.plot_step, lat)) for lat in (0, 1)]
 

@@ -209,11 +209,14 @@ impl Preset {
     /// The preset whose readings `o` takes (the choices a preset sets: the gear loss when
     /// braking and the force at rest), if any.
     pub fn of(o: &ModelOptions) -> Option<Preset> {
-        <Preset as crate::items::Items>::ALL.iter().copied().find(|p| {
-            let q = p.options();
-            (q.gear_loss_when_braking, q.force_at_standstill)
-                == (o.gear_loss_when_braking, o.force_at_standstill)
-        })
+        <Preset as crate::items::Items>::ALL
+            .iter()
+            .copied()
+            .find(|p| {
+                let q = p.options();
+                (q.gear_loss_when_braking, q.force_at_standstill)
+                    == (o.gear_loss_when_braking, o.force_at_standstill)
+            })
     }
 }
 
@@ -466,7 +469,10 @@ mod tests {
     fn the_presets_differ_in_the_two_readings_the_paper_takes_literally() {
         let (physical, paper) = (Preset::Physical.options(), Preset::Paper.options());
         assert_eq!(physical, ModelOptions::default());
-        assert_eq!(physical.gear_loss_when_braking, GearLossWhenBraking::Multiply);
+        assert_eq!(
+            physical.gear_loss_when_braking,
+            GearLossWhenBraking::Multiply
+        );
         assert_eq!(physical.force_at_standstill, ForceAtStandstill::ZeroAtRest);
         assert_eq!(paper.gear_loss_when_braking, GearLossWhenBraking::Divide);
         assert_eq!(paper.force_at_standstill, ForceAtStandstill::AsWritten);

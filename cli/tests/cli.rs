@@ -181,3 +181,60 @@ fn check_names_the_likely_cause_of_implausible_values() {
     );
     assert!(err.contains("machine.d_inductance_h = 0.5841 is outside the plausible 0.00001..0.05: an inductance in mH?"), "{err}");
 }
+
+#[test]
+fn figures_are_titled_by_the_car_under_500_kb_with_every_schedule() {
+    let d = temp_dir("figures");
+    let car = d.join("car.toml");
+    std::fs::write(
+        &car,
+        "name = \"Hatchback X\"\n[vehicle]\ngear_ratio = 9.1\n",
+    )
+    .unwrap();
+    for args in [
+        &["lossmap", "--torque-step", "4", "--speed-step", "20"][..],
+        &["study", "--no-sensitivity"][..],
+        &["boundaries", "--speeds", "40"][..],
+    ] {
+        let out = cli()
+            .arg("--params")
+            .arg(&car)
+            .args(args)
+            .arg("--out")
+            .arg(&d)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    let svgs: Vec<_> = std::fs::read_dir(&d)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
+    // Fig. 4 for every schedule and strategy, the two maps and the boundaries.
+    assert_eq!(svgs.len(), 5 * 5 + 3, "{svgs:?}");
+    for p in &svgs {
+        let text = std::fs::read_to_string(p).unwrap();
+        assert!(
+            text.len() < 500_000,
+            "{}: {} bytes",
+            p.display(),
+            text.len()
+        );
+        assert!(text.contains("Hatchback X"), "{}", p.display());
+        assert!(!text.contains("seed 000 Fig"), "{}", p.display());
+        // Wheel speed in km/h beside rad/s.
+        assert!(text.contains("km/h at the wheels"), "{}", p.display());
+    }
+    let map = std::fs::read_to_string(d.join("efficiency_map.svg")).unwrap();
+    // The iso-efficiency lines are labelled.
+    let labels: Vec<&str> = map.lines().collect();
+    assert!(
+        labels.contains(&"0.9") && labels.contains(&"0.8"),
+        "no contour labels"
+    );
+}

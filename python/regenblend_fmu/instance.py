@@ -18,16 +18,26 @@ as long as this module.
 
 import ctypes
 import shutil
+import sys
 import tempfile
 
 from fmpy import extract, read_model_description
 from fmpy.fmi2 import (FMU2Slave, defaultCallbacks, fmi2CallbackFunctions,
-                       fmi2CallbackLoggerTYPE, printLogMessage)
+                       fmi2CallbackLoggerTYPE)
 
 from .items import items
 
 OK, WARNING = 0, 1
-_LOGGER = fmi2CallbackLoggerTYPE(printLogMessage)
+_STATUS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+
+def _log_to_stderr(component, instance_name, status, category, message):
+    """An FMU's log message, on stderr (never among a run's results on stdout)."""
+    label = _STATUS[status] if 0 <= status < len(_STATUS) else str(status)
+    print(f"[{label}] {message.decode('utf-8', 'replace')}", file=sys.stderr)
+
+
+_LOGGER = fmi2CallbackLoggerTYPE(_log_to_stderr)
 _REAL_ARRAY = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_uint), ctypes.c_size_t,
                ctypes.POINTER(ctypes.c_double)]
 

@@ -6,7 +6,8 @@ the open loop it is compared with (`openloop`)."""
 from . import openloop
 from .master import Master, simulate
 from .metrics import RECORD, summary, reversals_per_minute
+from .plot import plot_run
 from .ssp import read_system, ssd_names
 
 __all__ = ["openloop", "Master", "simulate", "RECORD", "summary", "reversals_per_minute", "read_system",
-           "ssd_names"]
+           "ssd_names", "plot_run"]

@@ -14,7 +14,8 @@ RECORD = (
     "Vehicle.coupling.work_residual",
     "RegenBlend.machine.torque", "RegenBlend.friction.torque_at_wheels",
     "RegenBlend.battery.current", "RegenBlend.energy.battery", "RegenBlend.unmet_drive_force",
-    "RegenBlend.energy.unmet_drive",
+    "RegenBlend.energy.unmet_drive", "RegenBlend.battery.soc", "RegenBlend.energy.regenerated",
+    "RegenBlend.energy.friction",
 )
 
 
@@ -42,5 +43,7 @@ def summary(run):
         "residual_wh_per_mile": float(wh_per_mile(run["Vehicle.coupling.work_residual"][-1],
                                                   distance)),
         "unmet_drive_wh": float(wh(run["RegenBlend.energy.unmet_drive"][-1])),
+        "regenerated_wh": float(wh(run["RegenBlend.energy.regenerated"][-1])),
+        "friction_wh": float(wh(run["RegenBlend.energy.friction"][-1])),
         "distance_m": float(run["Vehicle.distance"][-1]),
     }

@@ -57,6 +57,7 @@ class System:
     start_time: float = 0.0
     stop_time: float = None
     step_size: float = None
+    parameter_set: str = None  # the name of the parameter set file it binds (the car's)
 
 
 def _parameter_set(root):
@@ -92,13 +93,14 @@ def read_system(ssp_path, ssd="SystemStructure.ssd"):
         connections = [(c.get("startElement"), c.get("startConnector"), c.get("endElement"),
                         c.get("endConnector"))
                        for c in system.findall("ssd:Connections/ssd:Connection", NS)]
-        parameters = {}
+        parameters, set_name = {}, None
         for b in system.findall("ssd:ParameterBindings/ssd:ParameterBinding", NS):
             prefix = b.get("prefix", "")
             if b.get("source") is not None:
                 ssv = etree.fromstring(z.read(b.get("source")))
                 validate(ssv, "SystemStructureParameterValues.xsd", b.get("source"))
                 found = _parameter_set(ssv)
+                set_name = set_name or ssv.get("name")
             else:
                 found = {}
                 for ps in b.findall("ssd:ParameterValues/ssv:ParameterSet", NS):
@@ -106,7 +108,8 @@ def read_system(ssp_path, ssd="SystemStructure.ssd"):
             for name, p in found.items():
                 parameters[prefix + name] = Parameter(prefix + name, p.type, p.value,
                                                       b.get("source"))
-    out = System(system.get("name"), ssd, components, connections, parameters)
+    out = System(system.get("name"), ssd, components, connections, parameters,
+                 parameter_set=set_name)
     experiment = root.find("ssd:DefaultExperiment", NS)
     if experiment is not None:
         out.start_time = float(experiment.get("startTime", 0.0))

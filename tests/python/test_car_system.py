@@ -27,7 +27,7 @@ from conftest import CLI, ROOT
 from test_omsimulator_ssp import assert_equal_to_master, omsimulator_run
 
 sys.path.insert(0, str(ROOT / "python"))
-from regenblend_system import RECORD, read_system, simulate, summary  # noqa: E402
+from regenblend_system import RECORD, plot_run, read_system, simulate, summary  # noqa: E402
 
 CAR = """\
 name = "1850 kg hatchback"
@@ -77,7 +77,14 @@ def test_the_closed_loop_gives_the_cars_study_without_a_warning(system, tmp_path
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         run = simulate(str(ssp), record=RECORD)
-    closed = summary(run)["wh_per_mile"]
+    figures = summary(run)
+    closed = figures["wh_per_mile"]
+    # The energies an engineer reads beside Wh/mile: regenerated (the battery's charge
+    # from braking) and friction, from the FMU's totals.
+    assert figures["regenerated_wh"] == pytest.approx(run["RegenBlend.energy.regenerated"][-1] / 3600)
+    assert figures["regenerated_wh"] > 100.0 and figures["friction_wh"] >= 0.0, figures
+    plot_run(run, "1850 kg hatchback: UDDS", tmp_path / "run.png")
+    assert (tmp_path / "run.png").stat().st_size > 10_000
     study = tmp_path / "study.json"
     r = subprocess.run([str(CLI), "--params", str(system / "car.toml"), "study", "--no-sensitivity",
                         "--json", str(study), "--out", str(tmp_path)], capture_output=True, text=True)

@@ -65,6 +65,7 @@ pub fn axle_cmd(path: Option<&Path>, jerks: &[f64], out: &Path) -> Result<(), Cl
         "time, s",
         "deceleration, m/s²",
         &plot,
+        None,
     )?;
     eprintln!("wrote {}", p.display());
 
@@ -110,7 +111,7 @@ pub fn axle_cmd(path: Option<&Path>, jerks: &[f64], out: &Path) -> Result<(), Cl
             points: rows.iter().map(|r| (pick(r), r.energy_j)).collect(),
             line: true,
         }];
-        xy_chart(&p, title, x, "energy, J", &s)?;
+        xy_chart(&p, title, x, "energy, J", &s, None)?;
         eprintln!("wrote {}", p.display());
     }
     if !jerks.is_empty() {

@@ -2,7 +2,7 @@
 
 use super::io::{make_dir, opt, write};
 use crate::error::CliError;
-use crate::plot::{xy_chart, Series};
+use crate::plot::{xy_chart, Series, SpeedAxis};
 use regenblend::car::Car;
 use regenblend::machine::{
     boundary_curves, map_boundary_curves, BoundaryCurves, Machine, SpeedBoundaries,
@@ -97,6 +97,7 @@ pub fn boundaries(car: &Car, speeds: usize, out: &Path) -> Result<(), CliError> 
         "speed ω, rad/s",
         "torque T, N·m",
         &boundary_series(&curves),
+        Some(SpeedAxis::of(&car.params.ev.vehicle)),
     )?;
     eprintln!("wrote {}", svg.display());
     Ok(())

@@ -3,7 +3,7 @@
 use super::boundaries::{boundary_series, curves_of};
 use super::io::{make_dir, write};
 use crate::error::CliError;
-use crate::plot::heat_map;
+use crate::plot::{heat_map, SpeedAxis};
 use regenblend::car::Car;
 use regenblend::machine::{map_csv, min_loss, LossMap, Machine};
 use std::path::Path;
@@ -64,31 +64,24 @@ pub fn lossmap(car: &Car, torque_step: f64, speed_step: f64, out: &Path) -> Resu
         sum_err / n.max(1) as f64
     );
     }
-    let coarse = |cells: &[(f64, f64, f64)]| -> Vec<(f64, f64, f64)> {
-        // Plot at most ~60k cells: keep every k-th torque and speed node.
-        let stride_t = ((cells.len() as f64 / 60_000.0).sqrt().ceil() as usize).max(1);
-        cells
-            .iter()
-            .copied()
-            .filter(|&(w, t, _)| {
-                ((w / speed_step).round() as usize) % stride_t == 0
-                    && ((t / torque_step).round() as i64).rem_euclid(stride_t as i64) == 0
-            })
-            .collect()
-    };
-    let stride = ((loss_cells.len() as f64 / 60_000.0).sqrt().ceil()).max(1.0);
     let curves = curves_of(car, 100);
     let overlay = boundary_series(&curves);
-    for (file, title, cells) in [
+    // Iso-lines: the loss in kW at round values, the efficiency at the levels a map is
+    // read by.
+    let loss_levels = [0.5, 1.0, 2.0, 5.0, 10.0, 20.0];
+    let efficiency_levels = [0.5, 0.7, 0.8, 0.85, 0.9, 0.95];
+    for (file, title, cells, levels) in [
         (
             "loss_map.svg",
             format!("{}: minimum total loss, kW", car.name),
             &loss_cells,
+            &loss_levels,
         ),
         (
             "efficiency_map.svg",
             format!("{}: efficiency, eq (9)", car.name),
             &eff_cells,
+            &efficiency_levels,
         ),
     ] {
         let p = out.join(file);
@@ -97,10 +90,10 @@ pub fn lossmap(car: &Car, torque_step: f64, speed_step: f64, out: &Path) -> Resu
             &title,
             "speed ω, rad/s",
             "torque T, N·m",
-            &coarse(cells),
-            speed_step * stride,
-            torque_step * stride,
+            cells,
+            levels,
             &overlay[..2],
+            Some(SpeedAxis::of(&params.vehicle)),
         )?;
         eprintln!("wrote {}", p.display());
     }

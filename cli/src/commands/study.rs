@@ -4,7 +4,7 @@ use super::boundaries::{boundary_series, curves_of};
 use super::io::{make_dir, write};
 use super::sensitivity::sensitivity_table;
 use crate::error::CliError;
-use crate::plot::{xy_chart, Series};
+use crate::plot::{xy_chart, Series, SpeedAxis};
 use regenblend::blend::{BrakedAxle, Strategy};
 use regenblend::car::Car;
 use regenblend::cosim::{CoSim, CoSimParams};
@@ -123,31 +123,43 @@ fn print_details(rows: &[StudyRow]) {
     }
 }
 
-/// Operating points per strategy over the boundaries, UDDS (seed 000 Fig. 4).
+/// Operating points per strategy over the boundaries, every schedule (seed 000 Fig. 4 is
+/// the UDDS's).
 fn fig4(car: &Car, model: &CoSim, out: &Path) -> Result<(), CliError> {
     let ev = &model.params.ev;
     let curves = curves_of(car, 120);
-    let udds = schedule::builtin("udds")?;
-    let trace = demand_trace(&udds, &ev.vehicle, &ev.options);
-    for strategy in Strategy::ALL {
-        let mut pts = Vec::new();
-        study::run_trace(model, "udds", &trace, strategy, |o| {
-            pts.push((o.machine_speed_rad_s, o.machine_torque_nm));
-        })?;
-        let mut series = boundary_series(&curves);
-        series.push(Series {
-            name: "operating points",
-            points: pts,
-            line: false,
-        });
-        let p = out.join(format!("fig4_udds_strategy_{}.svg", strategy.label()));
-        let title = format!(
-            "{}: UDDS operating points, strategy {}",
-            car.name,
-            strategy.label()
-        );
-        xy_chart(&p, &title, "speed ω, rad/s", "torque T, N·m", &series)?;
-        eprintln!("wrote {}", p.display());
+    for name in schedule::BUILTIN {
+        let s = schedule::builtin(name)?;
+        let trace = demand_trace(&s, &ev.vehicle, &ev.options);
+        for strategy in Strategy::ALL {
+            let mut pts = Vec::new();
+            study::run_trace(model, name, &trace, strategy, |o| {
+                pts.push((o.machine_speed_rad_s, o.machine_torque_nm));
+            })?;
+            let mut series = boundary_series(&curves);
+            series.push(Series {
+                name: "operating points",
+                points: pts,
+                line: false,
+            });
+            let p = out.join(format!("fig4_{name}_strategy_{}.svg", strategy.label()));
+            let title = format!(
+                "{}: {} operating points, strategy {}",
+                car.name,
+                name.to_uppercase(),
+                strategy.label()
+            );
+            let speed = Some(SpeedAxis::of(&ev.vehicle));
+            xy_chart(
+                &p,
+                &title,
+                "speed ω, rad/s",
+                "torque T, N·m",
+                &series,
+                speed,
+            )?;
+            eprintln!("wrote {}", p.display());
+        }
     }
     Ok(())
 }
