@@ -3,6 +3,7 @@
 import argparse
 import os
 import pathlib
+import subprocess
 import sys
 
 from .plot import plot
@@ -20,6 +21,9 @@ def grid_arg(text):
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m regenblend_sweep", description=__doc__)
     p.add_argument("--fmu", default="target/fmu/RegenBlend.fmu")
+    p.add_argument("--params", metavar="CAR.toml",
+                   help="a car file: the FMU is packed for that car (`regenblend --params CAR "
+                        "fmu`) and the demand is the car's; --fmu is then the template")
     p.add_argument("--cli", default="target/release/regenblend",
                    help="the regenblend CLI (computes each schedule's wheel demand)")
     p.add_argument("--scheduler", metavar="ADDRESS",
@@ -39,6 +43,15 @@ def main(argv=None):
     args = p.parse_args(argv)
     from distributed import Client, LocalCluster
 
+    out = pathlib.Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    if args.params:
+        car_fmu = out / "sweep_car.fmu"
+        r = subprocess.run([args.cli, "--params", args.params, "fmu", "--from", args.fmu,
+                            "--out", str(car_fmu)], capture_output=True, text=True)
+        if r.returncode != 0:
+            p.error(r.stderr.strip())
+        args.fmu = str(car_fmu)
     grid = dict(args.grid) if args.grid else DEFAULT_GRID
     schedules = args.schedules.split(",")
     try:
@@ -50,8 +63,6 @@ def main(argv=None):
     strategies = [s for s in known if s[0] in wanted]
     if len(strategies) != len(wanted):
         p.error(f"--strategies {args.strategies}: labels are {[s for s, _ in known]}")
-    out = pathlib.Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
     if args.scheduler:
         cluster, client = None, Client(args.scheduler)
     else:
@@ -62,6 +73,7 @@ def main(argv=None):
         client = Client(cluster)
     try:
         result = run_sweep(client, args.fmu, sets, schedules, strategies, cli=args.cli,
+                           car=args.params,
                            progress=not args.no_progress)
     except ClusterError as e:
         p.exit(1, f"{p.prog}: {e}\n")

@@ -67,7 +67,8 @@ class Sweep:
 
 
 def run_sweep(client, fmu_path, sets, schedules=SCHEDULES, strategies=None,
-              demands=None, cli="target/release/regenblend", progress=True, on_result=None):
+              demands=None, cli="target/release/regenblend", progress=True, on_result=None,
+              car=None):
     """Runs every parameter set of `sets` (dicts of FMU variable -> value) on `client`'s
     workers, one task per set, for `strategies` ((label, item) pairs; all of the FMU's by
     default). `on_result(done, total)` is called as each set arrives (the tests kill a
@@ -80,7 +81,7 @@ def run_sweep(client, fmu_path, sets, schedules=SCHEDULES, strategies=None,
     if strategies is None:
         strategies = fmu_strategies(fmu_path)
     if demands is None:
-        demands = {s: demand(cli, s) for s in schedules}
+        demands = {s: demand(cli, s, car) for s in schedules}
     plugin = shipping.WorkerCode(pathlib.Path(fmu_path).read_bytes())
     shipping.register(client, plugin)
     task = shipping.Remote(plugin, "run_parameter_set")

@@ -4,10 +4,10 @@ honours the FMUs' direct feedthrough (`master`), measure the run (`metrics`) and
 the open loop it is compared with (`openloop`)."""
 
 from . import openloop
-from .master import Master, simulate
+from .master import Master, pack, simulate
 from .metrics import RECORD, summary, reversals_per_minute
 from .plot import plot_run
 from .ssp import read_system, ssd_names
 
-__all__ = ["openloop", "Master", "simulate", "RECORD", "summary", "reversals_per_minute", "read_system",
+__all__ = ["openloop", "Master", "pack", "simulate", "RECORD", "summary", "reversals_per_minute", "read_system",
            "ssd_names", "plot_run"]

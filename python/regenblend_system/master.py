@@ -24,6 +24,7 @@ import ctypes
 import os
 import warnings
 import shutil
+import subprocess
 import tempfile
 import zipfile
 
@@ -231,8 +232,22 @@ class Master:
         self.free()
 
 
-def simulate(ssp_path, ssd="SystemStructure.ssd", step_size=None, stop_time=None,
-             parameters=None, record=()):
-    """One run of one SSD (see `Master.run`)."""
+def pack(car, out, cli="target/release/regenblend"):
+    """The closed loop of a car file packed into folder `out` (`regenblend --params CAR
+    system --out OUT`: both FMUs and the SSP hold the car's values); the SSP's path."""
+    r = subprocess.run([str(cli), "--params", str(car), "system", "--out", str(out)],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        raise ValueError(r.stderr.strip() or f"regenblend system: exit status {r.returncode}")
+    return os.path.join(str(out), "RegenBlendVehicle.ssp")
+
+
+def simulate(ssp_path=None, ssd="SystemStructure.ssd", step_size=None, stop_time=None,
+             parameters=None, record=(), car=None, cli="target/release/regenblend"):
+    """One run of one SSD (see `Master.run`): of the SSP at `ssp_path`, or, given `car` (a
+    car file), of that car's system packed by `cli` (`pack`)."""
+    if car is not None:
+        with tempfile.TemporaryDirectory(prefix="regenblend-car-") as out:
+            return simulate(pack(car, out, cli), ssd, step_size, stop_time, parameters, record)
     with Master(ssp_path, ssd, parameters) as m:
         return m.run(step_size, stop_time, record)

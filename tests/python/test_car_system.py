@@ -146,3 +146,30 @@ def test_the_fmu_logs_implausible_values_at_instantiation(tmp_path):
     text = [(status, m.decode() if isinstance(m, bytes) else str(m)) for status, m in messages]
     assert any("fmi2Instantiate: vehicle.mass_kg = 1850000 is outside the plausible 100..60000: "
                "a mass in grams?" in m for _, m in text), text
+
+
+def test_the_python_master_and_sweep_read_the_car_file(system, tmp_path):
+    # The master packs the car's system itself and runs it: the figures of the SSP packed
+    # by `regenblend system` from the same file.
+    by_file = summary(simulate(car=system / "car.toml", cli=CLI, record=RECORD))
+    packed = summary(simulate(str(system / "out" / "RegenBlendVehicle.ssp"), record=RECORD))
+    assert by_file == packed
+    # The Dask sweep packs the car's FMU and takes the car's demand: its row at the car's
+    # own gear is the car's study.
+    r = subprocess.run([sys.executable, "-m", "regenblend_sweep", "--params",
+                        str(system / "car.toml"), "--cli", str(CLI), "--fmu",
+                        str(ROOT / "target" / "fmu" / "RegenBlend.fmu"), "--grid",
+                        "vehicle.gear_ratio=9.1", "--schedules", "udds", "--strategies",
+                        "optimal", "--workers", "1", "--out", str(tmp_path), "--no-progress"],
+                       capture_output=True, text=True, cwd=ROOT,
+                       env={**__import__("os").environ, "PYTHONPATH": str(ROOT / "python")})
+    assert r.returncode == 0, r.stderr[-2000:]
+    import csv
+    with open(tmp_path / "dask_sweep.csv") as f:
+        row = next(csv.DictReader(f))
+    study = tmp_path / "study.json"
+    subprocess.run([str(CLI), "--params", str(system / "car.toml"), "study", "--no-sensitivity",
+                    "--json", str(study), "--out", str(tmp_path)], check=True, capture_output=True)
+    want = next(x for x in json.loads(study.read_text())["rows"]
+                if x["schedule"] == "udds" and x["strategy"] == "optimal")["wh_per_mile"]
+    assert float(row["wh_per_mile"]) == pytest.approx(want, rel=1e-9), (row, want)

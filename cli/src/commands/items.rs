@@ -6,7 +6,7 @@ use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use regenblend::items::Items;
 
 /// The command-line name of `x`: its item name with '-' for '_'.
-pub fn value_name<T: Items>(x: T) -> String {
+fn value_name<T: Items>(x: T) -> String {
     x.item().replace('_', "-")
 }
 

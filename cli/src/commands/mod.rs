@@ -15,7 +15,7 @@ mod system;
 mod template;
 
 use clap::{Parser, Subcommand};
-use items::{parser, value_name};
+use items::parser;
 use regenblend::blend::{BrakedAxle, FrictionMode, LossModel, StrategyIvReading};
 use regenblend::params::{self, ForceAtStandstill};
 use std::path::PathBuf;
@@ -113,8 +113,9 @@ enum Command {
         /// Worker threads (default: every core).
         #[arg(long)]
         threads: Option<usize>,
-        #[arg(long, value_parser = parser::<LossModel>(), default_value = value_name(LossModel::Table))]
-        loss_model: LossModel,
+        /// The loss model in place of the car file's.
+        #[arg(long, value_parser = parser::<LossModel>())]
+        loss_model: Option<LossModel>,
         #[arg(long, default_value = "out")]
         out: PathBuf,
     },
@@ -177,14 +178,6 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
     // --params is the car file (the Table I car without it).
     let car = || io::load_car(cli.params.as_deref());
     let table_i = || car().map(|c| c.params.ev);
-    let no_map =
-        |what: &'static str| -> Result<regenblend::params::Params, crate::error::CliError> {
-            let c = car()?;
-            match c.machine_map {
-                Some(_) => Err(crate::error::CliError::MissingArgument(what)),
-                None => Ok(c.params.ev),
-            }
-        };
     match cli.command {
         Command::Boundaries { speeds, out } => boundaries::boundaries(&car()?, speeds, &out)?,
         Command::Lossmap {
@@ -234,7 +227,7 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             loss_model,
             out,
         } => sweep::sweep(
-            &no_map("regenblend sweep varies the IPM's gear and battery: a car with a measured machine map is not swept yet")?,
+            &car()?,
             &gear_ratios,
             &battery_resistances,
             threads,

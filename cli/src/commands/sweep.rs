@@ -6,6 +6,7 @@ use super::io::{make_dir, write};
 use crate::error::CliError;
 use indicatif::{ProgressBar, ProgressStyle};
 use regenblend::blend::{LossModel, Strategy};
+use regenblend::car::Car;
 use regenblend::cosim::{CoSim, CoSimError, CoSimParams};
 use regenblend::params::{self, Params};
 use regenblend::schedule::{self, Schedule};
@@ -16,14 +17,18 @@ use std::time::Instant;
 /// One parameter set's study rows, or why it could not be run.
 type SweepRows = Result<Vec<StudyRow>, CoSimError>;
 
+/// The sweep of `car` (its model choices, and its measured map if it has one) over gear
+/// ratio × battery resistance, `loss_model` in place of the car's when given.
 pub fn sweep(
-    params: &Params,
+    car: &Car,
     gears: &[f64],
     resistances: &[f64],
     threads: Option<usize>,
-    loss_model: LossModel,
+    loss_model: Option<LossModel>,
     out: &Path,
 ) -> Result<(), CliError> {
+    let params = &car.params.ev;
+    let loss_model = loss_model.unwrap_or(car.params.loss_model);
     use std::sync::atomic::{AtomicUsize, Ordering};
     use std::sync::Mutex;
     make_dir(out)?;
@@ -70,9 +75,10 @@ pub fn sweep(
                 let model = CoSimParams {
                     ev: *p,
                     loss_model,
-                    ..CoSimParams::default()
+                    ..car.params
                 };
-                let rows = CoSim::prepared(model)
+                let rows = CoSim::with_map(model, car.map().cloned())
+                    .and_then(|mut m| m.prepare().map(|()| m))
                     .and_then(|m| study::run_study(&m, &schedules, &Strategy::ALL));
                 results
                     .lock()
