@@ -104,16 +104,22 @@ pub enum Rule<T> {
     /// The value within the bound and within a further limit of its own (the test).
     Within(fn(&T) -> bool),
     /// A rule relating the value to another field, instead of the bound (a problem of it is
-    /// [`Problem::relative`]).
-    Relative(fn(&T) -> bool),
+    /// [`Problem::relative`]), and that field: its name and its value (which the problem
+    /// names beside the value that breaks the rule).
+    Relative(fn(&T) -> bool, &'static str, fn(&T) -> f64),
 }
 
 impl<T> Field<T> {
-    /// The field checked by `holds`, a rule relating it to another field that
-    /// `requirement` names, instead of its bound.
-    pub const fn relative(self, holds: fn(&T) -> bool, requirement: &'static str) -> Self {
+    /// The field checked by `holds`, a rule relating it to the field `other` (its name
+    /// and value) that `requirement` names, instead of its bound.
+    pub const fn relative(
+        self,
+        holds: fn(&T) -> bool,
+        requirement: &'static str,
+        other: (&'static str, fn(&T) -> f64),
+    ) -> Self {
         Self {
-            rule: Rule::Relative(holds),
+            rule: Rule::Relative(holds, other.0, other.1),
             requirement,
             ..self
         }
@@ -157,16 +163,21 @@ pub fn problems<T: Fields>(x: &T) -> Vec<Problem> {
         .iter()
         .filter_map(|f| {
             let v = (f.get)(x);
-            let (ok, relative) = match f.rule {
-                Rule::Bound => (f.bound.holds(v), false),
-                Rule::Within(holds) => (f.bound.holds(v) && holds(x), false),
-                Rule::Relative(holds) => (v.is_finite() && holds(x), v.is_finite()),
+            let (ok, relative, other) = match f.rule {
+                Rule::Bound => (f.bound.holds(v), false, None),
+                Rule::Within(holds) => (f.bound.holds(v) && holds(x), false, None),
+                Rule::Relative(holds, name, get) => (
+                    v.is_finite() && holds(x),
+                    v.is_finite(),
+                    Some((name, get(x))),
+                ),
             };
             (!ok).then(|| Problem {
                 name: f.name.to_string(),
                 value: v,
                 requirement: f.requirement,
                 relative,
+                other,
             })
         })
         .collect()

@@ -336,6 +336,9 @@ pub fn from_str(text: &str, file: &str, dir: &Path) -> Result<Car, CarError> {
     if let Some(first) = problems.first() {
         let line = key_line(text, doc.get_ref(), &first.name);
         let mut message = first.requirement.to_string();
+        if let Some((name, v)) = first.other {
+            message.push_str(&format!(" ({name} = {})", crate::text::Num(v)));
+        }
         if problems.len() > 1 {
             let rest: Vec<String> = problems[1..].iter().map(|p| p.to_string()).collect();
             message.push_str(&format!("; also {}", rest.join("; ")));

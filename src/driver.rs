@@ -69,6 +69,7 @@ impl Validate for DriverParams {
                 value: f64::from(latency),
                 requirement: "must be in 0..=8",
                 relative: false,
+                other: None,
             });
         }
         p

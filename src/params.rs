@@ -308,6 +308,9 @@ pub struct Problem {
     /// initialization ends, not at each value a host sets (see
     /// [`Problems::of_values_alone`]).
     pub relative: bool,
+    /// For a relative rule, the other parameter (its name, as the requirement names it, and
+    /// its value).
+    pub other: Option<(&'static str, f64)>,
 }
 
 impl Problem {
@@ -323,7 +326,11 @@ impl Problem {
 impl fmt::Display for Problem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let value = crate::text::Num(self.value);
-        write!(f, "{} = {value}: {}", self.name, self.requirement)
+        write!(f, "{} = {value}: {}", self.name, self.requirement)?;
+        match self.other {
+            Some((name, v)) => write!(f, " ({name} = {})", crate::text::Num(v)),
+            None => Ok(()),
+        }
     }
 }
 

@@ -74,6 +74,11 @@ fn mistakes_name_file_line_key_and_value() {
         ("[battery]\ninitial_soc = \"90\"\n", "line 2"),
         ("name = 3\n", "line 1: name: must be a string"),
         (
+            "[axle]\nmin_regen_speed_m_s = 45.0\n",
+            "axle.max_regen_speed_m_s = 40: must be finite and > min_regen_speed_m_s \
+             (min_regen_speed_m_s = 45)",
+        ),
+        (
             "[machine]\nmap = \"m.csv\"\nrotor_flux_wb = 0.2\n",
             "line 3: machine.rotor_flux_wb: a machine is either a measured map",
         ),

@@ -46,6 +46,7 @@ fn invalid_parameters_are_typed_problems_naming_value_and_requirement() {
             value: -1.0,
             requirement: "must be finite and > 0",
             relative: false,
+            other: None,
         }
     );
     assert!(problems.0[2].value.is_nan());
@@ -235,6 +236,7 @@ fn bad_states_are_typed_errors_and_change_nothing() {
                 value: 0.0,
                 requirement: "must be finite and > 0",
                 relative: false,
+                other: None,
             }])),
         ),
     ];

@@ -357,12 +357,21 @@ impl fmt::Display for VarError {
                 value,
                 unit,
                 range,
-            } => write!(
-                f,
-                "{name} = {} {unit} rejected: allowed range is {}",
-                Value::Real(*value),
-                range.describe()
-            ),
+            } => {
+                // A dimensionless value ("1") is written without its unit: "= 1.5 1
+                // rejected" reads as two numbers.
+                let unit = if *unit == "1" {
+                    String::new()
+                } else {
+                    format!(" {unit}")
+                };
+                write!(
+                    f,
+                    "{name} = {}{unit} rejected: allowed range is {}",
+                    Value::Real(*value),
+                    range.describe()
+                )
+            }
             VarError::UnknownItem { name, value, ty } => write!(
                 f,
                 "{name} = {value} rejected: {} allows {}",
@@ -493,6 +502,14 @@ mod tests {
         );
         let e = real.set(&mut m, Value::Integer(3)).unwrap_err();
         assert_eq!(e.to_string(), "x is of type Real, cannot take the value 3");
+        // A dimensionless value is not followed by its unit "1" (two numbers).
+        let fraction = row(Type::Real {
+            unit: "1",
+            range: Range::Fraction,
+            nominal: None,
+        });
+        let e = fraction.set(&mut m, Value::Real(1.5)).unwrap_err();
+        assert_eq!(e.to_string(), "x = 1.5 rejected: allowed range is [0, 1]");
         assert_eq!(m, 2.5, "a rejected value changes nothing");
         let en = row(Type::Enumeration(&E));
         assert_eq!(en.set(&mut m, Value::Integer(2)), Ok(()));

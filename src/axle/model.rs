@@ -133,6 +133,7 @@ impl Fields for AxleParams {
         field!(max_regen_speed_m_s: Positive).relative(
             |a| a.max_regen_speed_m_s > a.min_regen_speed_m_s,
             "must be finite and > min_regen_speed_m_s",
+            ("min_regen_speed_m_s", |a| a.min_regen_speed_m_s),
         ),
         field!(nonlinear_tolerance: AtLeastOne, " (eq 13)"),
         field!(desired_decel_g: Positive),

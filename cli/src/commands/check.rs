@@ -1,20 +1,18 @@
-//! `regenblend check CAR.toml`: the figures an engineer checks first, on stdout, and every
-//! value outside physical plausibility with its likely cause, on stderr
-//! (`regenblend::check`).
+//! `regenblend check CAR.toml`: the figures an engineer checks first, on stdout, and the
+//! schedules the car does not follow on stderr, beside the implausible values every command
+//! warns of there (`regenblend::check`).
 
 use crate::error::CliError;
 use regenblend::car::Car;
-use regenblend::check::{follows, plausibility, Figures};
+use regenblend::check::{follows, Figures};
 use regenblend::cosim::CoSim;
 use regenblend::schedule;
 
 const KMH: f64 = 3.6;
 
+/// The check of `car`, whose implausible values loading it has warned of
+/// (`super::io::load_car`).
 pub fn check(car: &Car) -> Result<(), CliError> {
-    let warnings = plausibility(&car.params);
-    for w in &warnings {
-        eprintln!("warning: {w}");
-    }
     let mut model = CoSim::with_map(car.params, car.map().cloned())?;
     model.prepare()?;
     let f = Figures::of(&model)?;

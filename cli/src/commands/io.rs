@@ -6,9 +6,14 @@ use regenblend::schedule::{self, Schedule};
 use std::fs;
 use std::path::Path;
 
-/// The car of `--params` (the Table I car without it).
+/// The car of `--params` (the Table I car without it), its implausible values warned of on
+/// stderr with their likely cause (`regenblend::check::plausibility`), whatever the command.
 pub fn load_car(path: Option<&Path>) -> Result<Car, CliError> {
-    Ok(car::load_or_default(path)?)
+    let car = car::load_or_default(path)?;
+    for w in regenblend::check::plausibility(&car.params) {
+        eprintln!("warning: {w}");
+    }
+    Ok(car)
 }
 
 pub fn write(path: &Path, text: &str) -> Result<(), CliError> {
