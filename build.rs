@@ -86,6 +86,11 @@ fn main() {
         "RegenBlend-fmi3.fmu",
         "RegenBlendVehicle.fmu",
         "RegenBlendVehicle.ssp",
+        "RegenBlendVehicle-udds.ssp",
+        "RegenBlendVehicle-ftp.ssp",
+        "RegenBlendVehicle-us06.ssp",
+        "RegenBlendVehicle-nycc.ssp",
+        "RegenBlendVehicle-hwfet.ssp",
     ] {
         println!(
             "cargo:rerun-if-changed={}",

@@ -5,6 +5,9 @@
                                                        binaries/ (modelDescription.xml,
                                                        documentation, resources) into FOLDER
                                                        (an SSP's: every file)
+    python3 scripts/pack_fmu.py binaries ARCHIVE FOLDER
+                                                       extract the binaries/ of ARCHIVE into
+                                                       FOLDER (beside another's files)
 
 Packing follows the rules of package/src/archive.rs (which packs target/fmu/ through
 pack-fmus), so the bytes depend on the files alone: entries
@@ -45,8 +48,14 @@ def files(archive, folder):
                               if not n.startswith("binaries/") and not n.endswith("/")])
 
 
+def binaries(archive, folder):
+    with zipfile.ZipFile(archive) as z:
+        z.extractall(folder, [n for n in z.namelist()
+                              if n.startswith("binaries/") and not n.endswith("/")])
+
+
 if __name__ == "__main__":
-    commands = {"pack": pack, "files": files}
+    commands = {"pack": pack, "files": files, "binaries": binaries}
     if len(sys.argv) != 4 or sys.argv[1] not in commands:
         sys.exit(__doc__)
     commands[sys.argv[1]](sys.argv[2], sys.argv[3])

@@ -18,6 +18,8 @@
 #                                       FMI 2.0 (CS) for aarch64 Linux, as above
 #   target/dist/RegenBlendVehicle.ssp   SSP 1.0: the dist RegenBlend.fmu and
 #                                       RegenBlendVehicle.fmu in place of the development ones
+#   target/dist/RegenBlendVehicle-<schedule>.ssp
+#                                       one archive per schedule, as target/fmu's
 #   target/dist/RegenBlendVehicle-linux-aarch64.ssp
 #                                       SSP 1.0 with the two aarch64 Linux FMI 2.0 archives
 # beside the files of target/fmu/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu
@@ -67,3 +69,18 @@ package_ssp target/fmu/RegenBlendVehicle.ssp target/dist/RegenBlendVehicle.ssp \
 package_ssp target/fmu/RegenBlendVehicle.ssp target/dist/RegenBlendVehicle-linux-aarch64.ssp \
   resources/RegenBlend.fmu=target/dist/RegenBlend-linux-aarch64.fmu \
   resources/RegenBlendVehicle.fmu=target/dist/RegenBlendVehicle-linux-aarch64.fmu
+# One archive per schedule: its vehicle FMU's files (the schedule its start value) with the
+# dist vehicle FMU's libraries.
+for schedule in udds ftp us06 nycc hwfet; do
+  source=target/fmu/RegenBlendVehicle-$schedule.ssp
+  stage=$CROSS_DIR/stage/vehicle-$schedule
+  rm -rf "$stage" && mkdir -p "$stage"
+  python3 -c "import sys, zipfile; open(sys.argv[2], 'wb').write(zipfile.ZipFile(sys.argv[1]).read('resources/RegenBlendVehicle.fmu'))" \
+    "$source" "$stage.fmu"
+  python3 scripts/pack_fmu.py files "$stage.fmu" "$stage"
+  python3 scripts/pack_fmu.py binaries target/dist/RegenBlendVehicle.fmu "$stage"
+  python3 scripts/pack_fmu.py pack "$stage" "$stage.dist.fmu"
+  package_ssp "$source" "target/dist/RegenBlendVehicle-$schedule.ssp" \
+    resources/RegenBlend.fmu=target/dist/RegenBlend.fmu \
+    "resources/RegenBlendVehicle.fmu=$stage.dist.fmu"
+done

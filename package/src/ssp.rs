@@ -141,11 +141,15 @@ fn type_element(ty: Type) -> (&'static str, Option<(&'static str, &'static str)>
 }
 
 impl<M> Side<M> {
-    /// Inputs and outputs: every variable the system exchanges or reports.
+    /// Inputs and outputs but enumerations: every variable the system exchanges or reports
+    /// as a number. No enumeration output is connected, and libcosim aborts the process on
+    /// a connector typed `ssc:Enumeration` (its `ssp_parser.cpp`: "Don't know how to handle
+    /// Enumeration type!"), so none is declared.
     fn connectors(&self) -> impl Iterator<Item = &'static Variable<M>> {
-        self.variables
-            .iter()
-            .filter(|v| matches!(v.causality, Causality::Input | Causality::Output))
+        self.variables.iter().filter(|v| {
+            matches!(v.causality, Causality::Input | Causality::Output)
+                && !matches!(v.ty, Type::Enumeration(_))
+        })
     }
 
     /// Parameters a binding may set (FMI 2.0: not constant, initial exact).
@@ -299,6 +303,7 @@ pub fn system_structure(schedule: ScheduleChoice, name: &str) -> String {
             ("xmlns:ssc", NS_SSC),
             ("xmlns:ssd", NS_SSD),
             ("xmlns:ssv", NS_SSV),
+            ("xmlns:osp", OSP_NAMESPACE),
             ("version", "1.0"),
             ("name", name),
             (
@@ -372,8 +377,14 @@ pub fn system_structure(schedule: ScheduleChoice, name: &str) -> String {
 }
 
 /// `<ssd:Annotations>` holding OMSimulator's annotation whose `oms:SimulationInformation`
-/// has `attributes` and the children `inner` writes.
-fn write_oms(x: &mut Xml, attributes: &[(&str, &str)], inner: impl FnOnce(&mut Xml)) {
+/// has `attributes` and the children `inner` writes, then what `more` writes (other tools'
+/// annotations).
+fn write_oms(
+    x: &mut Xml,
+    attributes: &[(&str, &str)],
+    inner: impl FnOnce(&mut Xml),
+    more: impl FnOnce(&mut Xml),
+) {
     x.start("ssd:Annotations", &[]);
     x.start("ssc:Annotation", &[("type", OMS_ANNOTATION)]);
     x.start("oms:Annotations", &[("xmlns:oms", OMS_NAMESPACE)]);
@@ -382,28 +393,42 @@ fn write_oms(x: &mut Xml, attributes: &[(&str, &str)], inner: impl FnOnce(&mut X
     x.end("oms:SimulationInformation");
     x.end("oms:Annotations");
     x.end("ssc:Annotation");
+    more(x);
     x.end("ssd:Annotations");
 }
+
+/// Type of the Open Simulation Platform's annotation (libcosim reads its algorithm from the
+/// DefaultExperiment's: `ssp_parser.cpp`, without which it has none and crashes).
+pub const OSP_ANNOTATION: &str = "com.opensimulationplatform";
+/// Namespace of its elements.
+pub const OSP_NAMESPACE: &str = "http://opensimulationplatform.com/SSP/OSPAnnotations";
 
 /// OMSimulator's annotation of the System: its fixed-step master at [`STEP_SIZE_S`].
 fn write_oms_annotation(x: &mut Xml) {
     let step = value_text(Value::Real(STEP_SIZE_S));
-    write_oms(x, &[], |x| {
-        x.empty(
-            "oms:FixedStepMaster",
-            &[
-                ("description", "oms-ma"),
-                ("stepSize", &step),
-                ("absoluteTolerance", OMS_TOLERANCE),
-                ("relativeTolerance", OMS_TOLERANCE),
-            ],
-        )
-    });
+    write_oms(
+        x,
+        &[],
+        |x| {
+            x.empty(
+                "oms:FixedStepMaster",
+                &[
+                    ("description", "oms-ma"),
+                    ("stepSize", &step),
+                    ("absoluteTolerance", OMS_TOLERANCE),
+                    ("relativeTolerance", OMS_TOLERANCE),
+                ],
+            )
+        },
+        |_| {},
+    );
 }
 
-/// OMSimulator's annotation of the DefaultExperiment, with its own defaults (the result
-/// file `<name>_res.mat`, every step logged, a buffer of 10 rows): it warns "Wrong/deprecated
-/// content detected" of a DefaultExperiment without an `ssc:Annotation`.
+/// The DefaultExperiment's annotations: OMSimulator's, with its own defaults (the result
+/// file `<name>_res.mat`, every step logged, a buffer of 10 rows: it warns "Wrong/deprecated
+/// content detected" of a DefaultExperiment without an `ssc:Annotation`), and the Open
+/// Simulation Platform's fixed-step algorithm at [`STEP_SIZE_S`], which libcosim runs (it
+/// has no step of its own to take).
 fn write_oms_experiment(x: &mut Xml, name: &str) {
     let result = format!("{name}_res.mat");
     let attributes = [
@@ -411,7 +436,22 @@ fn write_oms_experiment(x: &mut Xml, name: &str) {
         ("loggingInterval", "0"),
         ("bufferSize", "10"),
     ];
-    write_oms(x, &attributes, |_| {});
+    let step = value_text(Value::Real(STEP_SIZE_S));
+    write_oms(
+        x,
+        &attributes,
+        |_| {},
+        |x| {
+            x.start("ssc:Annotation", &[("type", OSP_ANNOTATION)]);
+            // Its namespace is declared on the root: libcosim reads every child of
+            // osp:Algorithm as an algorithm, an attribute included ("Unknown algorithm:
+            // <xmlattr>").
+            x.start("osp:Algorithm", &[]);
+            x.empty("osp:FixedStepAlgorithm", &[("baseStepSize", &step)]);
+            x.end("osp:Algorithm");
+            x.end("ssc:Annotation");
+        },
+    );
 }
 
 /// `resources/parameters.ssv`: every settable parameter of both FMUs at its start value in
@@ -449,6 +489,25 @@ pub fn parameter_set(models: &Models) -> String {
 /// Every generated SSP file of the default system as (archive path, text) ([`files_for`]).
 pub fn files() -> Vec<(String, String)> {
     files_for(&Models::default())
+}
+
+/// The archive of one schedule, `RegenBlendVehicle-<schedule>.ssp`: the generated files of
+/// a system of `models` whose `SystemStructure.ssd` follows `schedule` (its only SSD; the
+/// vehicle FMU put beside it carries that schedule as its start value, so an engine that
+/// reads no Enumeration and no parameter binding runs it as well).
+pub fn schedule_files_for(models: &Models, schedule: ScheduleChoice) -> Vec<(String, String)> {
+    vec![
+        (
+            DEFAULT_SSD.to_string(),
+            system_structure(schedule, &ssd_name(Some(schedule))),
+        ),
+        (PARAMETER_SET.to_string(), parameter_set(models)),
+    ]
+}
+
+/// The file name of the archive of one schedule ([`schedule_files_for`]).
+pub fn schedule_archive(schedule: ScheduleChoice) -> String {
+    format!("{SYSTEM}-{}.ssp", schedule.name())
 }
 
 /// Every generated SSP file of a system of `models` as (archive path, text): the SSDs and

@@ -231,6 +231,25 @@ def drop_enumeration_connectors(root):
             c.getparent().remove(c)
 
 
+def add_enumeration_connector(root):
+    """Declares RegenBlend's `machine.region` (an Enumeration output) as a Connector typed
+    ssc:Enumeration, as RegenBlendVehicle.ssp did before it declared numbers only: the input
+    libcosim's SSP parser aborts on."""
+    for comp in root.iterfind(".//ssd:Component", NS):
+        if comp.get("name") == "RegenBlend":
+            c = etree.SubElement(comp.find("ssd:Connectors", NS), f"{{{NS['ssd']}}}Connector",
+                                 name="machine.region", kind="output")
+            etree.SubElement(c, f"{{{NS['ssc']}}}Enumeration", name="Region")
+
+
+def drop_osp_annotation(root):
+    """Removes the DefaultExperiment's Open Simulation Platform annotation (the fixed-step
+    algorithm libcosim takes its step from)."""
+    for a in root.iterfind(".//ssc:Annotation", NS):
+        if a.get("type") == "com.opensimulationplatform":
+            a.getparent().remove(a)
+
+
 def ssd_names(ssp):
     """The SSDs at the top of an SSP archive."""
     with zipfile.ZipFile(ssp) as z:

@@ -39,6 +39,7 @@ REGENBLEND = {"fmi2": FMU_DIR / "RegenBlend.fmu", "fmi3": FMU_DIR / "RegenBlend-
 VEHICLE = FMU_DIR / "RegenBlendVehicle.fmu"
 SSP = FMU_DIR / "RegenBlendVehicle.ssp"
 STEP_S = 0.1
+SCHEDULES = ["udds", "ftp", "us06", "nycc", "hwfet"]
 UDDS_S = 1369.0  # SystemStructure.ssd's DefaultExperiment stopTime
 # The outputs the vehicle and the energy figure use (every Real output is compared).
 OUTPUTS = ["machine.torque", "friction.torque_at_wheels", "battery.current", "energy.battery"]
@@ -139,11 +140,24 @@ print("created", flush=True)
 """
 
 
-def test_libcosim_aborts_on_the_ssps_enumeration_connectors(libcosim, tmp_path):
+def test_libcosim_loads_and_runs_the_ssp_as_shipped(libcosim):
+    """The SSP declares numbers only (no Enumeration connector, nothing connects them) and
+    the DefaultExperiment's Open Simulation Platform annotation gives the 0.1 s step: libcosim
+    loads it as built, without a step size of its own."""
+    for name in ["RegenBlendVehicle.ssp", *[f"RegenBlendVehicle-{s}.ssp" for s in SCHEDULES]]:
+        status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(archive(FMU_DIR / name)), step=""))
+        assert status == 0 and "created" in log, (name, log[-2000:])
+
+
+def test_libcosim_aborts_on_an_enumeration_connector(libcosim, tmp_path):
     """ssp_parser.cpp:41-42 (libcosim 0.11.2): a Connector typed ssc:Enumeration is a
-    COSIM_PANIC, which aborts the process; the abort runs no destructor, so the archive's
+    COSIM_PANIC, which aborts the process (a copy of the SSP with one added, as the SSP had
+    before it declared numbers only); the abort runs no destructor, so the archive's
     extraction (`libcosim_*` in the temporary directory) is left behind."""
-    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(archive(SSP)), step=", 100_000_000"),
+    ssp = archive(SSP)
+    copy = E.copy_ssp(ssp, tmp_path / "with-enum.ssp",
+                      edit={"SystemStructure.ssd": E.add_enumeration_connector})
+    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(copy), step=", 100_000_000"),
                               env={"TMPDIR": str(tmp_path)})
     assert status == -6, (status, log)  # SIGABRT
     assert "ssp_parser.cpp:42: Internal error: Don't know how to handle Enumeration type!" \
@@ -154,16 +168,18 @@ def test_libcosim_aborts_on_the_ssps_enumeration_connectors(libcosim, tmp_path):
     assert [p for p in left if (p / "SystemStructure.ssd").is_file()], left
 
 
-def test_libcosim_segfaults_on_the_ssp_without_an_explicit_step_size(libcosim, enum_free_ssp):
+def test_libcosim_segfaults_on_an_ssp_without_a_step_size(libcosim, tmp_path):
     """Without a step size libcosimpy calls cosim_ssp_execution_create (libcosimc
-    cosim.cpp:358-360), which hands libcosim the SSD's algorithm: none, as only an
+    cosim.cpp:358-360), which hands libcosim the SSD's algorithm: only a
     `com.opensimulationplatform` FixedStepAlgorithm annotation gives one (ssp_parser.cpp:
-    116-121), so execution.cpp:36 calls `setup` through a null pointer."""
-    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(enum_free_ssp), step=""))
+    116-121), so without it (a copy of the SSP without its annotation) execution.cpp:36 calls
+    `setup` through a null pointer."""
+    copy = E.copy_ssp(archive(SSP), tmp_path / "no-osp.ssp",
+                      edit={"SystemStructure.ssd": E.drop_osp_annotation})
+    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(copy), step=""))
     assert status == -11, (status, log)  # SIGSEGV
     assert "created" not in log
-    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(enum_free_ssp),
-                                                  step=", 100_000_000"))
+    status, log = E.run_child(LIBCOSIM_SSP.format(ssp=str(copy), step=", 100_000_000"))
     assert status == 0 and "created" in log, log
 
 

@@ -10,7 +10,7 @@ use super::fmu::{load, pack_regenblend, replace_files, template_entries, write_b
 use super::io::make_dir;
 use crate::error::CliError;
 use regenblend_package::{archive, ssp, vehicle};
-use regenblend_vehicle_fmu::params::VehicleFmuParams;
+use regenblend_vehicle_fmu::params::{ScheduleChoice, VehicleFmuParams};
 use std::path::{Path, PathBuf};
 
 /// The archive `name` in `from`, or beside the executable's target folder.
@@ -64,12 +64,33 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
         .into_iter()
         .map(|(n, text)| (n, text.into_bytes()))
         .collect();
-    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2));
+    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
     files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
     write_bytes(&out.join("RegenBlendVehicle.ssp"), &archive::pack(&files)?)?;
+    // One archive per schedule, its vehicle FMU's start value that schedule (for engines
+    // that set no Enumeration).
+    for schedule in ScheduleChoice::ALL {
+        let params = VehicleFmuParams {
+            schedule,
+            ..vehicle_params
+        };
+        let entries = template_entries(&vehicle_template, |_| {
+            ("guid", regenblend_vehicle_fmu::guid().to_string())
+        })?;
+        let fmu = archive::pack(&replace_files(entries, vehicle::files_for(&params)?, &[]))?;
+        let mut files: Vec<(String, Vec<u8>)> = ssp::schedule_files_for(&models, schedule)
+            .into_iter()
+            .map(|(n, text)| (n, text.into_bytes()))
+            .collect();
+        files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
+        files.push((ssp::VEHICLE_FMU.to_string(), fmu));
+        let name = ssp::schedule_archive(schedule);
+        write_bytes(&out.join(name), &archive::pack(&files)?)?;
+    }
     eprintln!(
-        "wrote {}/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu and \
-         RegenBlendVehicle.ssp for {name} ({}): every start value and {} the car's{}",
+        "wrote {}/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu, \
+         RegenBlendVehicle.ssp and RegenBlendVehicle-<schedule>.ssp for {name} ({}): every \
+         start value and {} the car's{}",
         out.display(),
         car_path.display(),
         ssp::PARAMETER_SET,

@@ -12,6 +12,10 @@
 //!                         resources/params.toml, resources/schedules/<name>.csv
 //! RegenBlendVehicle.ssp   SystemStructure.ssd, <schedule>.ssd, resources/parameters.ssv,
 //!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu
+//! RegenBlendVehicle-<schedule>.ssp
+//!                         SystemStructure.ssd of that schedule, resources/parameters.ssv,
+//!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu whose
+//!                         start value is that schedule
 //! ```
 //!
 //! Each archive is written with the fixed mtime of its entries (1980-01-01 00:00:00 UTC):
@@ -22,6 +26,7 @@
 use model_description::Version;
 use regenblend::cosim::CoSimParams;
 use regenblend_package::{archive, fmu, ssp, vehicle};
+use regenblend_vehicle_fmu::params::{ScheduleChoice, VehicleFmuParams};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -86,10 +91,37 @@ fn pack(libraries: &Path, out: &Path) -> Result<(), Failure> {
         .into_iter()
         .map(|(name, text)| (name, text.into_bytes()))
         .collect();
-    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2));
+    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
     files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
     let bytes = archive::pack(&files).map_err(failed("RegenBlendVehicle.ssp"))?;
-    write_archive(&out.join("RegenBlendVehicle.ssp"), &bytes)
+    write_archive(&out.join("RegenBlendVehicle.ssp"), &bytes)?;
+    // One archive per schedule: its SystemStructure.ssd, and a vehicle FMU whose start
+    // value is that schedule (for engines that set no Enumeration).
+    let models = ssp::Models::default();
+    for schedule in ScheduleChoice::ALL {
+        let name = ssp::schedule_archive(schedule);
+        let params = VehicleFmuParams {
+            schedule,
+            ..VehicleFmuParams::default()
+        };
+        let vehicle_files = vehicle::files_for(&params).map_err(failed(name.clone()))?;
+        let files = with_library(
+            vehicle_files,
+            &vehicle_so,
+            "linux64",
+            "RegenBlendVehicle.so",
+        )?;
+        let vehicle_fmu = archive::pack(&files).map_err(failed(name.clone()))?;
+        let mut files: Vec<(String, Vec<u8>)> = ssp::schedule_files_for(&models, schedule)
+            .into_iter()
+            .map(|(name, text)| (name, text.into_bytes()))
+            .collect();
+        files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
+        files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
+        let bytes = archive::pack(&files).map_err(failed(name.clone()))?;
+        write_archive(&out.join(&name), &bytes)?;
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {

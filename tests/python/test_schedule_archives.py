@@ -1,0 +1,89 @@
+"""RegenBlendVehicle-<schedule>.ssp, one archive per schedule beside the variant archive:
+its SystemStructure.ssd follows that schedule and its vehicle FMU carries the schedule as its
+start value, so an engine that sets no Enumeration and applies no parameter binding
+(libcosim, Ecos) runs that schedule as shipped, and one that does (the project's master,
+OMSimulator) runs exactly the variant of RegenBlendVehicle.ssp."""
+
+import sys
+import zipfile
+
+import numpy as np
+import pytest
+from fmpy import read_model_description
+
+import engines as E
+import importers as I
+from conftest import ROOT
+from test_omsimulator_ssp import assert_equal_to_master, omsimulator_run
+
+sys.path.insert(0, str(ROOT / "python"))
+from regenblend_fmu import wh_per_mile  # noqa: E402
+from regenblend_system import RECORD, read_system, simulate  # noqa: E402
+
+FMU_DIR = ROOT / "target" / "fmu"
+SCHEDULES = ["udds", "ftp", "us06", "nycc", "hwfet"]
+STOP_S = {"udds": 1369.0, "ftp": 1874.0, "us06": 600.0, "nycc": 598.0, "hwfet": 765.0}
+
+
+def archive(schedule):
+    path = FMU_DIR / f"RegenBlendVehicle-{schedule}.ssp"
+    assert path.is_file(), f"{path} is missing: run `cargo build --release` first"
+    return path
+
+
+@pytest.mark.parametrize("schedule", SCHEDULES)
+def test_each_archive_is_its_schedule_in_the_master_as_the_variant(schedule):
+    ssp = archive(schedule)
+    with zipfile.ZipFile(ssp) as z:
+        assert [n for n in z.namelist() if n.endswith(".ssd")] == ["SystemStructure.ssd"]
+        z.extract("resources/RegenBlendVehicle.fmu", ssp.parent / f".{schedule}")
+    vehicle = read_model_description(str(ssp.parent / f".{schedule}" / "resources" /
+                                         "RegenBlendVehicle.fmu"))
+    start = {v.name: v.start for v in vehicle.modelVariables}
+    items = [i.name for i in next(t for t in vehicle.typeDefinitions if t.name == "Schedule").items]
+    assert items[int(start["schedule"]) - 1] == schedule
+    s = read_system(str(ssp))
+    assert s.stop_time == STOP_S[schedule] and s.step_size == 0.1
+    ours = simulate(str(ssp), record=RECORD)
+    variant = simulate(str(FMU_DIR / "RegenBlendVehicle.ssp"), f"{schedule}.ssd", record=RECORD)
+    for name in RECORD:
+        assert np.array_equal(ours[name], variant[name]), name
+
+
+@pytest.mark.parametrize("schedule", ["udds", "us06", "nycc"])
+def test_libcosim_and_ecos_run_each_schedule_as_shipped(schedule):
+    libcosim, ecos = E.import_libcosim, E.import_ecos
+    try:
+        libcosim()
+        ecos()
+    except ImportError as e:
+        pytest.skip(f"an engine is missing: {e}")
+    ssp = archive(schedule)
+    rec = ["RegenBlend.energy.battery", "Vehicle.distance"]
+    runs = {"libcosim": E.libcosim_ssp(ssp, 0.1, STOP_S[schedule], rec),
+            "ecos": E.ecos_ssp(ssp, 0.1, STOP_S[schedule], rec)}
+    master = simulate(str(ssp), record=RECORD)
+    master_wh = wh_per_mile(master["RegenBlend.energy.battery"][-1], master["Vehicle.distance"][-1])
+    for engine, end in runs.items():
+        wh = wh_per_mile(end[rec[0]], end[rec[1]])
+        # The schedule's trip (the distance the master's car covers), at the Jacobi
+        # ordering's figure: torques a step late (UDDS -1.1 %, US06 -0.4 %, NYCC -4.3 % of
+        # the master's at 0.1 s, as measured; docs/simulators.md).
+        assert end[rec[1]] == pytest.approx(master["Vehicle.distance"][-1], rel=2e-3), engine
+        assert wh == pytest.approx(master_wh, rel=5e-2), (engine, wh, master_wh)
+        assert wh < master_wh, (engine, wh, master_wh)
+    # The two engines agree (Ecos' time is the sum of its steps, libcosim's whole
+    # nanoseconds: 1.8e-6 relative on the NYCC, as measured).
+    a, b = (wh_per_mile(runs[e][rec[0]], runs[e][rec[1]]) for e in runs)
+    assert a == pytest.approx(b, rel=1e-5)
+
+
+@pytest.mark.parametrize("schedule", ["udds", "nycc"])
+def test_omsimulator_runs_each_archive_as_the_master(schedule, tmp_path):
+    I.require_importers()
+    ssp = archive(schedule)
+    status, log, columns = omsimulator_run(ssp, "SystemStructure.ssd", tmp_path)
+    assert I.omsimulator_problems(status, log) == [], log[-3000:]
+    # The master's as the variant of RegenBlendVehicle.ssp is (test_omsimulator_ssp.py: 1e-6,
+    # on the NYCC's stop and go TOLERANCE_STOP_AND_GO).
+    assert_equal_to_master(columns, ssp, "SystemStructure.ssd", f"{schedule} archive")
