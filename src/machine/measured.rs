@@ -305,35 +305,27 @@ fn parse_row(
         ));
     }
     let torque = value(h.torque)?;
-    let split = match h.split {
-        Some((c, i)) => {
-            let (cu, fe) = (value(c)?, value(i)?);
-            for (k, x) in [(c, cu), (i, fe)] {
-                if x < 0.0 {
-                    return Err(err(
-                        file,
-                        Some(line),
-                        Some(names[k]),
-                        format!("{}: a loss is ≥ 0", Num(x)),
-                    ));
-                }
-            }
-            Some((cu, fe))
+    // A loss column's value: a number, ≥ 0.
+    let loss_value = |k: usize| -> Result<f64, MapError> {
+        let x = value(k)?;
+        if x < 0.0 {
+            return Err(err(
+                file,
+                Some(line),
+                Some(names[k]),
+                format!("{}: a loss is ≥ 0", Num(x)),
+            ));
         }
+        Ok(x)
+    };
+    let split = match h.split {
+        Some((c, i)) => Some((loss_value(c)?, loss_value(i)?)),
         None => None,
     };
     let loss = match h.loss {
         LossColumn::Watts(usize::MAX) => split.map(|(a, b)| a + b),
         LossColumn::Watts(k) => {
-            let x = value(k)?;
-            if x < 0.0 {
-                return Err(err(
-                    file,
-                    Some(line),
-                    Some(names[k]),
-                    format!("{}: a loss is ≥ 0", Num(x)),
-                ));
-            }
+            let x = loss_value(k)?;
             if let Some((cu, fe)) = split {
                 if (cu + fe - x).abs() > 1e-6 * x.max(1.0) {
                     return Err(err(

@@ -14,23 +14,15 @@ from fmpy import read_model_description
 from fmpy.validation import validate_fmu
 
 from conftest import CLI, FMU, ROOT
+from test_car_system import CAR
 
 sys.path.insert(0, str(ROOT / "python"))
 from regenblend_fmu import demand  # noqa: E402
 from regenblend_system.openloop import run_regenblend  # noqa: E402
 
-OTHER_CAR = """\
-name = "1850 kg hatchback, measured machine"
-[vehicle]
-mass_kg = 1850.0
-frontal_area_m2 = 2.4
-drag_coefficient = 0.29
-rolling_resistance_coefficient = 0.009
-wheel_radius_m = 0.34
-gear_ratio = 9.1
-[machine]
-map = "maps/machine.csv"
-"""
+# The 1850 kg hatchback of test_car_system.py, its machine the map.
+OTHER_CAR = CAR.replace('name = "1850 kg hatchback"', 'name = "1850 kg hatchback, measured machine"') \
+    + '[machine]\nmap = "maps/machine.csv"\n'
 
 
 def run(*args):
