@@ -845,3 +845,16 @@ fn warm_started_p7_matches_the_global_solve() {
         "{compared} {near_boundary}"
     );
 }
+
+#[test]
+fn efficiency_is_zero_where_no_power_is_converted() {
+    use regenblend::machine::efficiency;
+    // Eq (9) in both quadrants.
+    assert_eq!(efficiency(10.0, 12.5), 0.8);
+    assert_eq!(efficiency(-10.0, -8.0), 0.8);
+    assert_eq!(efficiency(-10.0, 2.0), 0.0);
+    // A host's interpolation a few ulps off zero speed (fmuCheck's, at rest): T omega of
+    // 4e-17 W over an iron loss of 7.5e-9 W is no conversion, not an efficiency of 5e-9.
+    assert_eq!(efficiency(3.99e-17, 7.5e-9), 0.0);
+    assert_eq!(efficiency(-1e-4, -1e-5), 0.0);
+}

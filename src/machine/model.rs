@@ -71,10 +71,18 @@ impl OperatingPoint {
     }
 }
 
+/// Below this shaft power, W, the machine converts no power (eq 9's "otherwise", efficiency
+/// 0): a milliwatt, far below any operating point's, far above the round-off of T ω at a
+/// speed a host's interpolation leaves a few ulps off zero (where the ratio of two round-off
+/// quantities would otherwise be reported).
+pub const MIN_CONVERTED_POWER_W: f64 = 1e-3;
+
 /// Eq (9), from mechanical and electrical power.
 pub fn efficiency(mechanical_power_w: f64, electrical_power_w: f64) -> f64 {
     let (pm, pe) = (mechanical_power_w, electrical_power_w);
-    if pm > 0.0 && pe > 0.0 {
+    if pm.abs() < MIN_CONVERTED_POWER_W {
+        0.0
+    } else if pm > 0.0 && pe > 0.0 {
         pm / pe
     } else if pm < 0.0 && pe < 0.0 {
         pe / pm
