@@ -55,7 +55,8 @@ fn report(name: &str, per: f64, unit: &str, v: &[Duration], target: &str) {
 }
 
 fn main() {
-    let p = Params::default();
+    // Table I under the paper's preset: the car docs/performance.md's figures are of.
+    let p = Params::paper();
     let m = Machine::new(p.machine, p.battery);
     let w_max = max_speed(&m);
 
