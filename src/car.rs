@@ -237,7 +237,7 @@ struct Extra {
 }
 
 /// Finds `name` and `machine.map` in the document.
-fn extras(text: &str, doc: &toml::de::DeTable) -> Vec<Extra> {
+fn extras(doc: &toml::de::DeTable) -> Vec<Extra> {
     use toml::de::DeValue;
     let mut out = Vec::new();
     let entry = |key: &'static str,
@@ -264,7 +264,6 @@ fn extras(text: &str, doc: &toml::de::DeTable) -> Vec<Extra> {
             }
         }
     }
-    let _ = text;
     out
 }
 
@@ -300,7 +299,7 @@ pub fn from_str(text: &str, file: &str, dir: &Path) -> Result<Car, CarError> {
         file: file.to_string(),
         message: format!("invalid TOML: {e}"),
     })?;
-    let extras = extras(text, doc.get_ref());
+    let extras = extras(doc.get_ref());
     // The text Params reads: the entries it does not know blanked out, every other byte
     // where it was, so toml's line and column stay the file's.
     let mut masked = text.to_string();
