@@ -310,7 +310,7 @@ impl Figures {
             }
         }
         let top = to_wheel(w_max);
-        let step = 10.0 / 3.6;
+        let step = 10.0 / crate::params::KMH_PER_M_S;
         let envelope = (0..)
             .map(|k| k as f64 * step)
             .take_while(|&s| s <= top)

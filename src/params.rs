@@ -24,6 +24,8 @@ pub const KILOWATT_HOUR: f64 = 3.6e6;
 pub const MILE: f64 = 1609.344;
 /// 1 mph in m/s (exact).
 pub const MPH: f64 = 0.44704;
+/// km/h per m/s (exact).
+pub const KMH_PER_M_S: f64 = 3.6;
 
 /// The interior-permanent-magnet machine and its converter limits (seed 000, eqs 1–7, Table I).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -64,7 +64,7 @@ impl SpeedAxis {
     /// The axis of a car: v = ω r_w / ξ.
     pub fn of(v: &regenblend::params::VehicleParams) -> Self {
         Self {
-            kmh_per_rad_s: 3.6 * v.wheel_radius_m / v.gear_ratio,
+            kmh_per_rad_s: regenblend::params::KMH_PER_M_S * v.wheel_radius_m / v.gear_ratio,
         }
     }
 }

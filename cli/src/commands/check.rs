@@ -8,7 +8,7 @@ use regenblend::check::{follows, Figures};
 use regenblend::cosim::CoSim;
 use regenblend::schedule;
 
-const KMH: f64 = 3.6;
+use regenblend::params::KMH_PER_M_S as KMH;
 
 /// The check of `car`, whose implausible values loading it has warned of
 /// (`super::io::load_car`).
@@ -24,7 +24,7 @@ pub fn check(car: &Car) -> Result<(), CliError> {
     println!(
         "top speed at the wheels     {:8.1} km/h ({:.0} rpm at the machine)",
         f.top_speed_m_s * KMH,
-        f.max_machine_speed_rad_s * 30.0 / std::f64::consts::PI
+        f.max_machine_speed_rad_s / regenblend::machine::RAD_S_PER_RPM
     );
     println!(
         "peak torque at the wheels   {:8.0} N·m",
