@@ -505,6 +505,22 @@ pub fn schedule_files_for(models: &Models, schedule: ScheduleChoice) -> Vec<(Str
     ]
 }
 
+/// An SSP archive's files: the generated `texts` ([`files_for`], [`schedule_files_for`])
+/// and the two FMU archives beside them, at [`REGENBLEND_FMU`] and [`VEHICLE_FMU`].
+pub fn with_fmus(
+    texts: Vec<(String, String)>,
+    regenblend_fmu: Vec<u8>,
+    vehicle_fmu: Vec<u8>,
+) -> Vec<(String, Vec<u8>)> {
+    let mut files: Vec<(String, Vec<u8>)> = texts
+        .into_iter()
+        .map(|(name, text)| (name, text.into_bytes()))
+        .collect();
+    files.push((REGENBLEND_FMU.to_string(), regenblend_fmu));
+    files.push((VEHICLE_FMU.to_string(), vehicle_fmu));
+    files
+}
+
 /// The file name of the archive of one schedule ([`schedule_files_for`]).
 pub fn schedule_archive(schedule: ScheduleChoice) -> String {
     format!("{SYSTEM}-{}.ssp", schedule.name())

@@ -60,12 +60,7 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
         vehicle: vehicle::model(&vehicle_params)?,
         name: name.clone(),
     };
-    let mut files: Vec<(String, Vec<u8>)> = ssp::files_for(&models)
-        .into_iter()
-        .map(|(n, text)| (n, text.into_bytes()))
-        .collect();
-    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
-    files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
+    let files = ssp::with_fmus(ssp::files_for(&models), fmi2.clone(), vehicle_fmu);
     write_bytes(&out.join("RegenBlendVehicle.ssp"), &archive::pack(&files)?)?;
     // One archive per schedule, its vehicle FMU's start value that schedule (for engines
     // that set no Enumeration).
@@ -78,12 +73,8 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
             ("guid", regenblend_vehicle_fmu::guid().to_string())
         })?;
         let fmu = archive::pack(&replace_files(entries, vehicle::files_for(&params)?, &[]))?;
-        let mut files: Vec<(String, Vec<u8>)> = ssp::schedule_files_for(&models, schedule)
-            .into_iter()
-            .map(|(n, text)| (n, text.into_bytes()))
-            .collect();
-        files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
-        files.push((ssp::VEHICLE_FMU.to_string(), fmu));
+        let texts = ssp::schedule_files_for(&models, schedule);
+        let files = ssp::with_fmus(texts, fmi2.clone(), fmu);
         let name = ssp::schedule_archive(schedule);
         write_bytes(&out.join(name), &archive::pack(&files)?)?;
     }

@@ -87,12 +87,7 @@ fn pack(libraries: &Path, out: &Path) -> Result<(), Failure> {
     )?;
     let vehicle_fmu = archive::pack(&files).map_err(failed("RegenBlendVehicle.fmu"))?;
     write_archive(&out.join("RegenBlendVehicle.fmu"), &vehicle_fmu)?;
-    let mut files: Vec<(String, Vec<u8>)> = ssp::files()
-        .into_iter()
-        .map(|(name, text)| (name, text.into_bytes()))
-        .collect();
-    files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
-    files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
+    let files = ssp::with_fmus(ssp::files(), fmi2.clone(), vehicle_fmu);
     let bytes = archive::pack(&files).map_err(failed("RegenBlendVehicle.ssp"))?;
     write_archive(&out.join("RegenBlendVehicle.ssp"), &bytes)?;
     // One archive per schedule: its SystemStructure.ssd, and a vehicle FMU whose start
@@ -112,12 +107,8 @@ fn pack(libraries: &Path, out: &Path) -> Result<(), Failure> {
             "RegenBlendVehicle.so",
         )?;
         let vehicle_fmu = archive::pack(&files).map_err(failed(name.clone()))?;
-        let mut files: Vec<(String, Vec<u8>)> = ssp::schedule_files_for(&models, schedule)
-            .into_iter()
-            .map(|(name, text)| (name, text.into_bytes()))
-            .collect();
-        files.push((ssp::REGENBLEND_FMU.to_string(), fmi2.clone()));
-        files.push((ssp::VEHICLE_FMU.to_string(), vehicle_fmu));
+        let texts = ssp::schedule_files_for(&models, schedule);
+        let files = ssp::with_fmus(texts, fmi2.clone(), vehicle_fmu);
         let bytes = archive::pack(&files).map_err(failed(name.clone()))?;
         write_archive(&out.join(&name), &bytes)?;
     }
