@@ -26,10 +26,21 @@ pub struct DriverParams {
     /// Communication steps between the demand leaving this FMU and the torque it causes
     /// arriving back: 0 (default) when the master passes RegenBlend's outputs on within the
     /// same communication point (it has direct feedthrough; the vehicle has none), 1 for a
-    /// master that reads every output only after `fmi2DoStep` (FMPy's `simulate_ssp`). The
-    /// feed-forward is taken over the step the demand will act on, and the anti-windup
-    /// compares the torque with the demand that caused it.
+    /// master that reads every output only after `fmi2DoStep` (Jacobi: FMPy's
+    /// `simulate_ssp`, libcosim, Ecos). The feed-forward and the coupling speed are taken
+    /// over the step the demand will act on, and the anti-windup compares the torque with
+    /// the demand that caused it. With [`DriverParams::detect_latency`] this is only the
+    /// assumption until the torques tell.
     pub latency_steps: i32,
+    /// Whether the driver detects the latency from the torques it receives (default true):
+    /// at every step the net wheel force of the torques is compared with the demands sent
+    /// 0..=8 steps ago, and the latency becomes the smallest lag whose demand the force
+    /// reproduces (to 1e-9 relative, the round trip of a force through eq 11), unless the
+    /// current one still does (equal demands in a row, at rest) or none does (the machine
+    /// beyond P1 delivers less). So the same SSP gives the same answer under a
+    /// Gauss–Seidel and a Jacobi master without setting a parameter the engine may not
+    /// reach. False: `latency_steps` is taken as given.
+    pub detect_latency: bool,
     /// Back-calculation anti-windup (default true): while the torques deliver less (or
     /// more) than the demand that caused them, the integral is bled by the shortfall over
     /// δ_m m_v k_p (tracking time constant k_p / k_i), so it does not wind up where the car
@@ -47,6 +58,7 @@ impl Default for DriverParams {
             proportional_gain_per_s: kp,
             integral_gain_per_s2: kp * kp / 4.0,
             latency_steps: 0,
+            detect_latency: true,
             anti_windup: true,
         }
     }

@@ -70,7 +70,7 @@ const NS_SSV: &str = "http://ssp-standard.org/SSP1/SystemStructureParameterValue
 
 /// The connections: (start element, start connector, end element, end connector).
 pub const CONNECTIONS: [(&str, &str, &str, &str); 5] = [
-    (VEHICLE, "speed", REGENBLEND, "speed"),
+    (VEHICLE, "coupling.speed", REGENBLEND, "speed"),
     (VEHICLE, "drive_demand", REGENBLEND, "drive_demand"),
     (VEHICLE, "brake_demand", REGENBLEND, "brake_demand"),
     (REGENBLEND, "machine.torque", VEHICLE, "machine.torque"),

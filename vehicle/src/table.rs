@@ -67,6 +67,7 @@ pub const PARAMETERS: &[&str] = &[
     "driver.proportional_gain",
     "driver.integral_gain",
     "driver.latency_steps",
+    "driver.detect_latency",
     "driver.anti_windup",
 ];
 
@@ -90,7 +91,8 @@ pub static VARIABLES: &[Variable<Vehicle>] = &[
     output!(105, "distance", "m", &[], PARAMETERS, state().distance_m, "Distance travelled since the start"),
     output!(106, "reference_distance", "m", &[], PARAMETERS, outputs().reference_distance_m, "Distance the schedule covers since the start (integral of reference_speed)"),
     output!(107, "driver.speed_error_integral", "m", &[], PARAMETERS, state().integral_m, "The PI controller's integral of speed_error (with anti-windup; reset at rest)"),
-    output!(110, "coupling.work_residual", "J", &[], PARAMETERS, state().work_residual_j, "Wheel work of the torques beyond what a zero-order-hold partner accounted for them at the speed sent with their demand: sum of wheel_force (dx - v_sent h); O(h)"),
+    output!(110, "coupling.work_residual", "J", &[], PARAMETERS, state().work_residual_j, "Wheel work of the torques beyond what a partner booking their power at the coupling speed sent with their demand accounted for: sum of wheel_force (dx - v_sent h); zero to rounding where the torques deliver their demands"),
+    output!(111, "coupling.speed", "m/s", &[], PARAMETERS, outputs().coupling_speed_m_s, "The speed to compute the demand's torque at (connect to RegenBlend's speed): the car's mean speed predicted over the step the demand acts on, so a partner booking the torque's power at it books the wheel work to second order in the step"),
     // ---- outputs of the torques (direct feedthrough)
     output!(108, "wheel_force", "N", TORQUES, TORQUES, outputs().wheel_force_n, "Net force of the torques at the wheels while moving: eq (11) inverted, less friction"),
     output!(109, "acceleration", "m/s2", TORQUES, TORQUES, outputs().acceleration_m_s2, "dv/dt under the torques (eq 10 solved for dv/dt; 0 while held at rest)"),
@@ -110,6 +112,7 @@ pub static VARIABLES: &[Variable<Vehicle>] = &[
     enum_parameter!(1033, "options.force_at_standstill", FORCE_AT_STANDSTILL, options.force_at_standstill, "The eq (10) force at rest, as the open-loop study takes it: what the driver demands while waiting at rest"),
     parameter!(1060, "driver.proportional_gain", "1/s", driver.proportional_gain_per_s, "k_p: demand += delta_m m_v k_p (v_ref - v)"),
     parameter!(1061, "driver.integral_gain", "1/s2", driver.integral_gain_per_s2, "k_i: demand += delta_m m_v k_i * integral of (v_ref - v)"),
-    typed_parameter!(1062, "driver.latency_steps", Integer, driver.latency_steps, "Communication steps from a demand leaving to its torque arriving (0..8): 0 when the master passes RegenBlend's outputs on at the same communication point, 1 for FMPy's simulate_ssp"),
+    typed_parameter!(1062, "driver.latency_steps", Integer, driver.latency_steps, "Communication steps from a demand leaving to its torque arriving (0..8): 0 when the master passes RegenBlend's outputs on at the same communication point, 1 for a Jacobi master (FMPy's simulate_ssp, libcosim, Ecos); the start value when detect_latency"),
     typed_parameter!(1063, "driver.anti_windup", Boolean, driver.anti_windup, "Back-calculation anti-windup: the integral is bled by the force the torques fall short of the demand that caused them"),
+    typed_parameter!(1064, "driver.detect_latency", Boolean, driver.detect_latency, "Detect the latency from the torques received (the smallest lag whose demand their wheel force reproduces), starting from latency_steps: the same answer under Gauss-Seidel and Jacobi masters"),
 ];

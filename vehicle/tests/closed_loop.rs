@@ -193,12 +193,12 @@ fn energy_at_a_tenth_of_a_second_agrees_with_the_open_loop_study_where_both_are_
             rel(corrected, converged).abs() < 0.002,
             "{s:?}: {corrected} vs {converged}"
         );
-        // ... which vanishes at first order in the step.
-        let fine = find(s, 0.01);
-        let ratio = closed.work_residual_j / fine.work_residual_j;
+        // ... which is all but gone: RegenBlend books each step's power at the mean speed
+        // the vehicle predicts over it (`coupling.speed`), not at the step's starting speed.
+        println!("{s:?}: residual {residual:.2e} Wh/mile at 0.1 s");
         assert!(
-            (9.0..11.0).contains(&ratio),
-            "{s:?}: residual ratio {ratio}"
+            residual.abs() < 1e-4 * closed.wh_per_mile(),
+            "{s:?}: residual {residual} Wh/mile"
         );
         // The 1 Hz study itself is an O(1 s) discretisation of the same trace.
         let study_error = rel(study_1hz, converged);
@@ -245,15 +245,45 @@ fn us06_energy_agrees_once_the_machine_may_exceed_p1() {
 }
 
 #[test]
-fn the_latency_parameter_compensates_a_master_that_returns_torques_a_step_late() {
-    let late = VehicleFmuParams::default();
+fn the_latency_declared_or_detected_compensates_a_master_that_returns_torques_a_step_late() {
+    let detected = VehicleFmuParams::default();
+    let mut late = detected;
+    late.driver.detect_latency = false;
     let mut declared = late;
     declared.driver.latency_steps = 1;
     for h in [1.0, 0.1] {
         let a = run_with(ScheduleChoice::Udds, h, 1, late, CoSimParams::default());
         let b = run_with(ScheduleChoice::Udds, h, 1, declared, CoSimParams::default());
+        let c = run_with(ScheduleChoice::Udds, h, 1, detected, CoSimParams::default());
         assert!(a.rms_error_kmh() > 0.1, "at {h} s: {}", a.rms_error_kmh());
         assert!(b.max_error_kmh() < 0.01, "at {h} s: {}", b.max_error_kmh());
+        // Detected from the torques (the default), the lag is compensated as if declared
+        // from the first launch's second step on: the first demand that is not zero still
+        // targets the step after it (the torques at rest tell no lag), so at 1 s steps the
+        // car starts a step late once.
+        let launch = c.demand_n.iter().position(|&d| d != 0.0).unwrap() + 2;
+        let settled = 1 + c
+            .errors_kmh()
+            .iter()
+            .rposition(|e| e.abs() >= 0.01)
+            .unwrap_or(0);
+        println!(
+            "at {h} s: detected max error {:.4} km/h, within 0.01 km/h from t = {} s",
+            c.max_error_kmh(),
+            c.time_s[settled]
+        );
+        assert!(
+            c.errors_kmh()[settled..].iter().all(|e| e.abs() < 0.01),
+            "at {h} s"
+        );
+        assert!(
+            c.time_s[settled] < c.time_s[launch] + 90.0,
+            "at {h} s: {}",
+            c.time_s[settled]
+        );
+        if h == 0.1 {
+            assert!(c.max_error_kmh() < 0.5, "at {h} s: {}", c.max_error_kmh());
+        }
         // Even uncompensated, a step of extra latency gives no alternating mode
         // (k_p h <= 1/4): the demand reverses where the schedule's force does.
         let reference = reference_reversals(ScheduleChoice::Udds);
@@ -263,5 +293,37 @@ fn the_latency_parameter_compensates_a_master_that_returns_torques_a_step_late()
             closed <= 1.05 * reference + 0.2,
             "late at {h} s: {closed} vs {reference} per minute"
         );
+    }
+}
+
+/// Wh/mile of `s` at step `h` under a master `latency` steps late (0 Gauss–Seidel, 1
+/// Jacobi), the vehicle's defaults (latency detected, coupling speed predicted).
+fn wh_per_mile_under(s: ScheduleChoice, h: f64, latency: usize) -> f64 {
+    run_with(
+        s,
+        h,
+        latency,
+        VehicleFmuParams::default(),
+        CoSimParams::default(),
+    )
+    .wh_per_mile()
+}
+
+#[test]
+fn the_same_wh_per_mile_under_any_master_at_the_shipped_step() {
+    for s in ScheduleChoice::ALL {
+        let converged = wh_per_mile_under(s, 0.01, 0);
+        for latency in [0, 1] {
+            let shipped = wh_per_mile_under(s, 0.1, latency);
+            let gap = rel(shipped, converged);
+            println!(
+                "{s:?} latency {latency}: {shipped:.3} vs {converged:.3} at 0.01 s: {:+.3} %",
+                100.0 * gap
+            );
+            assert!(
+                gap.abs() < 0.002,
+                "{s:?} latency {latency}: {shipped} vs {converged}"
+            );
+        }
     }
 }

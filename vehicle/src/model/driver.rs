@@ -22,13 +22,33 @@ impl VehicleModel {
             self.state.integral_m = 0.0;
         }
         self.state.sent_n[0] = self.demand_n();
-        self.state.sent_speed_m_s[0] = self.state.speed_m_s;
+        self.state.sent_speed_m_s[0] = self.coupling_speed_m_s();
+    }
+
+    /// The coupling speed sent with the demand, m/s: the car's mean speed over the step
+    /// the demand will act on, predicted from the speed now under the demands already on
+    /// their way (each over one step of the last step's length) and then this one, as if
+    /// each were delivered. A partner that books the torque's power at this speed over a
+    /// step (RegenBlend: P = T ω at its `speed` input) then books the wheel work the torque
+    /// does, to second order in the step, instead of the first-order error of the speed
+    /// at the step's start (the work residual). Before the first step: the speed.
+    pub fn coupling_speed_m_s(&self) -> f64 {
+        let s = &self.state;
+        let h = s.last_step_s;
+        if h <= 0.0 {
+            return s.speed_m_s;
+        }
+        let lag = s.latency_steps as usize;
+        let v = (1..=lag).rev().fold(s.speed_m_s, |v, j| {
+            self.integrate_speed(v, s.sent_n[j], h).0
+        });
+        self.integrate_speed(v, s.sent_n[0], h).1 / h
     }
 
     /// The interval [a, b] the demand sent now will act on.
     fn target_interval(&self) -> (f64, f64) {
         let h = self.state.last_step_s;
-        let lead = f64::from(self.params.driver.latency_steps) * h;
+        let lead = f64::from(self.state.latency_steps) * h;
         let a = self.state.time_s + lead;
         (a, a + h)
     }

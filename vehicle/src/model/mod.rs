@@ -58,18 +58,23 @@ pub struct State {
     /// The net wheel-force demands sent, N, newest first: `sent_n[0]` is the current
     /// output, `sent_n[j]` the one sent j communication points ago.
     pub sent_n: [f64; MAX_LATENCY_STEPS as usize + 1],
-    /// The speeds sent with them, m/s, in the same order.
+    /// The coupling speeds sent with them (`coupling.speed`: the mean speed predicted over
+    /// the step each demand acts on), m/s, in the same order.
     pub sent_speed_m_s: [f64; MAX_LATENCY_STEPS as usize + 1],
     /// The coupling's work residual, J: Σ F_w (Δx − v_sent h) over the steps, the wheel
     /// work the torques did beyond what a zero-order-hold partner accounted for them at the
     /// speed it was sent with them (`sent_speed_m_s[latency_steps]`).
     pub work_residual_j: f64,
+    /// Communication steps from a demand leaving to its torque arriving, as the driver
+    /// takes it now: `driver.latency_steps` at the start, then what the torques tell
+    /// (`driver.detect_latency`).
+    pub latency_steps: i32,
 }
 
 impl State {
     /// The state at `time_s` at `speed_m_s`, before any step: nothing travelled, sent or
     /// integrated.
-    fn start(time_s: f64, speed_m_s: f64) -> Self {
+    fn start(time_s: f64, speed_m_s: f64, latency_steps: i32) -> Self {
         const SENT: usize = MAX_LATENCY_STEPS as usize + 1;
         Self {
             time_s,
@@ -80,6 +85,7 @@ impl State {
             sent_n: [0.0; SENT],
             sent_speed_m_s: [0.0; SENT],
             work_residual_j: 0.0,
+            latency_steps,
         }
     }
 }
@@ -101,6 +107,8 @@ pub struct Outputs {
     pub acceleration_m_s2: f64,
     /// ∫ v_ref dt since the start, m.
     pub reference_distance_m: f64,
+    /// The coupling speed sent with the demand, m/s (`sent_speed_m_s[0]`).
+    pub coupling_speed_m_s: f64,
 }
 
 /// The vehicle with its driver: one per FMU instance.
@@ -137,7 +145,7 @@ impl VehicleModel {
             params,
             inputs: Inputs::default(),
             references,
-            state: State::start(0.0, 0.0),
+            state: State::start(0.0, 0.0, 0),
             outputs: Outputs::default(),
             reference_origin_m: 0.0,
             outside: false,
@@ -176,7 +184,8 @@ impl VehicleModel {
         let r = self.reference();
         let speed = r.speed(start_time_s);
         self.reference_origin_m = r.distance(start_time_s);
-        self.state = State::start(start_time_s, speed);
+        let lag = self.params.driver.latency_steps.clamp(0, MAX_LATENCY_STEPS);
+        self.state = State::start(start_time_s, speed, lag);
         (self.outside, self.warning) = (false, None);
         self.settle();
         self.evaluate();
@@ -191,7 +200,12 @@ impl VehicleModel {
         let r = self.reference();
         let dx_ref = r.distance(s.time_s + h) - r.distance(s.time_s);
         let d = &self.params.driver;
-        let lag = d.latency_steps.clamp(0, MAX_LATENCY_STEPS) as usize;
+        let latency = if d.detect_latency {
+            detected_latency(force, &s.sent_n, s.latency_steps)
+        } else {
+            s.latency_steps
+        };
+        let lag = latency as usize;
         let windup = if d.anti_windup {
             h * (force - s.sent_n[lag])
                 / (self.params.inertial_mass_kg() * d.proportional_gain_per_s)
@@ -224,6 +238,7 @@ impl VehicleModel {
             sent_n: sent,
             sent_speed_m_s: sent_speed,
             work_residual_j: residual,
+            latency_steps: latency,
         };
         self.settle();
         self.evaluate();
@@ -252,6 +267,7 @@ impl VehicleModel {
             wheel_force_n: force,
             acceleration_m_s2: acceleration,
             reference_distance_m: reference_distance,
+            coupling_speed_m_s: s.sent_speed_m_s[0],
         };
     }
 
@@ -260,4 +276,21 @@ impl VehicleModel {
         self.state.time_s = time_s;
         self.evaluate();
     }
+}
+
+/// The latency the torques tell: the smallest lag j whose demand `sent_n[j]` the net wheel
+/// force `force_n` reproduces (to 1e-9 relative: a force's round trip through eq 11 and
+/// the friction split is exact to rounding), unless `current` still does (equal demands in
+/// a row) or none does (a torque that falls short of its demand, the machine at P1): then
+/// `current`.
+pub fn detected_latency(force_n: f64, sent_n: &[f64], current: i32) -> i32 {
+    let reproduces = |d: f64| (force_n - d).abs() <= 1e-9 * force_n.abs().max(d.abs()).max(1.0);
+    let current_fits = sent_n.get(current as usize).is_some_and(|&d| reproduces(d));
+    if current_fits {
+        return current;
+    }
+    sent_n
+        .iter()
+        .position(|&d| reproduces(d))
+        .map_or(current, |j| j as i32)
 }

@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 /// Magic bytes that open a serialized [`VehicleModel`] state.
 pub const STATE_MAGIC: &[u8; 4] = b"RBVH";
 /// Version of the serialized state layout.
-pub const STATE_FORMAT_VERSION: u32 = 1;
+pub const STATE_FORMAT_VERSION: u32 = 2;
 
 #[derive(Serialize, Deserialize)]
 struct SavedState {
@@ -90,7 +90,8 @@ fn decode(bytes: &[u8]) -> Result<SavedState, ModelError> {
         &saved.inputs.friction_torque_wheel_nm,
     ])
     .all(|x| x.is_finite());
-    if !finite || s.speed_m_s < 0.0 || saved.inputs.friction_torque_wheel_nm < 0.0 {
+    let latency = (0..=crate::params::MAX_LATENCY_STEPS).contains(&s.latency_steps);
+    if !finite || !latency || s.speed_m_s < 0.0 || saved.inputs.friction_torque_wheel_nm < 0.0 {
         return Err(ModelError::StateValues);
     }
     Ok(saved)

@@ -133,7 +133,7 @@ pub fn run_with(
         let o = *vehicle.outputs();
         let speed = vehicle.state().speed_m_s;
         rb.inputs = CoSimInputs {
-            speed_m_s: speed,
+            speed_m_s: vehicle.state().sent_speed_m_s[0],
             brake_demand_n: o.brake_demand_n,
             drive_demand_n: o.drive_demand_n,
         };
