@@ -1,6 +1,7 @@
 //! Packs `target/fmu/` on `cargo build --release` (and does nothing in debug builds, so
 //! `cargo test`/`cargo clippy` stay fast): `RegenBlend.fmu`, `RegenBlend-fmi3.fmu`,
-//! `RegenBlendVehicle.fmu` and `RegenBlendVehicle.ssp`.
+//! `RegenBlendVehicle.fmu`, `RegenBlendVehicle.ssp` (and one per schedule) and
+//! `RegenBlendSystem.fmu`, `RegenBlendSystem-fmi3.fmu`.
 //!
 //! A build script runs before the crates that depend on this library are compiled, so it
 //! cannot use their artefacts. It therefore runs a nested `cargo build --profile dist` of
@@ -62,6 +63,10 @@ fn main() {
         "modelDescription/src",
         "vehicle/Cargo.toml",
         "vehicle/src",
+        "vehicle/cdylib",
+        "system/Cargo.toml",
+        "system/src",
+        "system/cdylib",
         "package/Cargo.toml",
         "package/src",
     ] {
@@ -86,6 +91,8 @@ fn main() {
         "RegenBlend-fmi3.fmu",
         "RegenBlendVehicle.fmu",
         "RegenBlendVehicle.ssp",
+        "RegenBlendSystem.fmu",
+        "RegenBlendSystem-fmi3.fmu",
         "RegenBlendVehicle-udds.ssp",
         "RegenBlendVehicle-ftp.ssp",
         "RegenBlendVehicle-us06.ssp",
@@ -104,7 +111,8 @@ fn main() {
     nested
         .current_dir(&root)
         .args(["build", "--profile", "dist", "--locked"])
-        .args(["-p", "regenblend-fmu", "-p", "regenblend-vehicle-fmu"])
+        .args(["-p", "regenblend-fmu", "-p", "regenblend-vehicle-cdylib"])
+        .args(["-p", "regenblend-system-cdylib"])
         .args(["-p", "regenblend-package"])
         .arg("--target-dir")
         .arg(&nested_target)

@@ -22,6 +22,9 @@
 #                                       one archive per schedule, as target/fmu's
 #   target/dist/RegenBlendVehicle-linux-aarch64.ssp
 #                                       SSP 1.0 with the two aarch64 Linux FMI 2.0 archives
+#   target/dist/RegenBlendSystem.fmu, RegenBlendSystem-linux-aarch64.fmu,
+#   target/dist/RegenBlendSystem-fmi3.fmu
+#                                       the system FMU (CS), platforms as RegenBlend's
 # beside the files of target/fmu/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu
 # and RegenBlendVehicle.ssp, the development archives that `cargo build --release` packs
 # (linux only, built against this machine's glibc).
@@ -60,9 +63,9 @@ package_fmu target/dist/RegenBlend-fmi3.fmu "$fmi3_files" regenblend-fmu "${FMI3
 # archives (every other entry as cargo build --release wrote it).
 vehicle_files=$CROSS_DIR/files/RegenBlendVehicle
 rm -rf "$vehicle_files" && python3 scripts/pack_fmu.py files target/fmu/RegenBlendVehicle.fmu "$vehicle_files"
-package_fmu target/dist/RegenBlendVehicle.fmu "$vehicle_files" regenblend-vehicle-fmu "${FMI2_PLATFORMS[@]}"
+package_fmu target/dist/RegenBlendVehicle.fmu "$vehicle_files" regenblend-vehicle-cdylib "${FMI2_PLATFORMS[@]}"
 package_fmu target/dist/RegenBlendVehicle-linux-aarch64.fmu "$vehicle_files" \
-  regenblend-vehicle-fmu "${FMI2_LINUX_AARCH64[@]}"
+  regenblend-vehicle-cdylib "${FMI2_LINUX_AARCH64[@]}"
 package_ssp target/fmu/RegenBlendVehicle.ssp target/dist/RegenBlendVehicle.ssp \
   resources/RegenBlend.fmu=target/dist/RegenBlend.fmu \
   resources/RegenBlendVehicle.fmu=target/dist/RegenBlendVehicle.fmu
@@ -84,3 +87,14 @@ for schedule in udds ftp us06 nycc hwfet; do
     resources/RegenBlend.fmu=target/dist/RegenBlend.fmu \
     "resources/RegenBlendVehicle.fmu=$stage.dist.fmu"
 done
+
+# The system FMU (vehicle, driver and RegenBlend in one library): FMI 2.0 and FMI 3.0
+# Co-Simulation, the same platforms as RegenBlend's.
+system_files=$CROSS_DIR/files/RegenBlendSystem
+rm -rf "$system_files" && python3 scripts/pack_fmu.py files target/fmu/RegenBlendSystem.fmu "$system_files"
+package_fmu target/dist/RegenBlendSystem.fmu "$system_files" regenblend-system-cdylib "${FMI2_PLATFORMS[@]}"
+package_fmu target/dist/RegenBlendSystem-linux-aarch64.fmu "$system_files" \
+  regenblend-system-cdylib "${FMI2_LINUX_AARCH64[@]}"
+system3_files=$CROSS_DIR/files/RegenBlendSystem-fmi3
+rm -rf "$system3_files" && python3 scripts/pack_fmu.py files target/fmu/RegenBlendSystem-fmi3.fmu "$system3_files"
+package_fmu target/dist/RegenBlendSystem-fmi3.fmu "$system3_files" regenblend-system-cdylib "${FMI3_PLATFORMS[@]}"

@@ -7,7 +7,7 @@ use std::path::Path;
 
 /// One unit of `UnitDefinitions`: its name and the exponents of the SI base units
 /// (FMI 2.0 §2.2.2, element `BaseUnit`; FMI 3.0 §2.4.3 is the same).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Unit {
     pub name: &'static str,
     pub kg: i32,
@@ -18,6 +18,9 @@ pub struct Unit {
     pub mol: i32,
     pub cd: i32,
     pub rad: i32,
+    /// `BaseUnit factor`: a value in this unit times the factor is the value in the SI
+    /// units of the exponents (1 for an SI unit; not written then).
+    pub factor: f64,
 }
 
 impl Unit {
@@ -33,7 +36,14 @@ impl Unit {
             mol: 0,
             cd: 0,
             rad,
+            factor: 1.0,
         }
+    }
+
+    /// The unit `factor` times the SI unit of the exponents (Wh/mile: J/m × 3600 / 1609.344).
+    pub const fn scaled(mut self, factor: f64) -> Self {
+        self.factor = factor;
+        self
     }
 
     /// (attribute name, exponent) of the non-zero exponents, in the standard's order.

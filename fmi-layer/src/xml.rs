@@ -269,11 +269,14 @@ pub(crate) fn unit_definitions<M>(x: &mut Xml, info: &ModelInfo<M>) {
     x.start("UnitDefinitions", &[]);
     for u in info.units {
         x.start("Unit", &[("name", u.name)]);
-        let exps: Vec<(&str, String)> = u
+        let mut exps: Vec<(&str, String)> = u
             .exponents()
             .into_iter()
             .map(|(n, e)| (n, e.to_string()))
             .collect();
+        if u.factor != 1.0 {
+            exps.push(("factor", format!("{:?}", u.factor)));
+        }
         x.element("BaseUnit", &exps, true);
         x.end("Unit");
     }

@@ -14,6 +14,8 @@ use std::fmt;
 pub enum PackageError {
     Parameters(CoSimError),
     LossMap(regenblend::blend::BlendError),
+    /// A part of the system FMU (its vehicle, own schedule or map) was refused.
+    System(String),
 }
 
 impl fmt::Display for PackageError {
@@ -21,6 +23,7 @@ impl fmt::Display for PackageError {
         match self {
             PackageError::Parameters(e) => write!(f, "parameters: {e}"),
             PackageError::LossMap(e) => write!(f, "building the loss map: {e}"),
+            PackageError::System(e) => write!(f, "{e}"),
         }
     }
 }

@@ -11,8 +11,10 @@
 //! - [`table`]: the variable table (XML, GUID, docs, SSD connectors);
 //! - [`fmu_model`]: the `FmuModel` implementation and its resource files.
 //!
-//! The FMU's archive and `RegenBlendVehicle.ssp` are packed by the `regenblend-package`
-//! crate.
+//! The shared library's `fmi2*` symbols are the `regenblend-vehicle-cdylib` crate's
+//! (`vehicle/cdylib`), so this crate links into other libraries (the system FMU) without
+//! them. The FMU's archive and `RegenBlendVehicle.ssp` are packed by the
+//! `regenblend-package` crate.
 //!
 //! Co-Simulation only: Model Exchange would need events the layer does not offer (the
 //! reference's kinks at every schedule sample are time events, the stop at v = 0 and the
@@ -90,11 +92,4 @@ pub fn guid() -> &'static str {
 /// The complete `modelDescription.xml`.
 pub fn model_description_xml() -> String {
     fmi_layer::xml::document(&INFO, &start_model(), guid())
-}
-
-/// The `fmi2*` symbols of `RegenBlendVehicle.so`, the common and Co-Simulation functions
-/// (the FMU declares no Model Exchange): the crate's one module allowed `unsafe_code`.
-#[allow(unsafe_code, non_snake_case)]
-pub mod exports {
-    fmi_layer::export_fmi2!(crate::Vehicle, co_simulation);
 }

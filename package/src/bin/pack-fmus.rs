@@ -12,6 +12,10 @@
 //!                         resources/params.toml, resources/schedules/<name>.csv
 //! RegenBlendVehicle.ssp   SystemStructure.ssd, <schedule>.ssd, resources/parameters.ssv,
 //!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu
+//! RegenBlendSystem.fmu    modelDescription.xml, binaries/linux64/RegenBlendSystem.so,
+//!                         resources/regenblend/ (RegenBlend.fmu's resources),
+//!                         resources/vehicle/ (RegenBlendVehicle.fmu's resources)
+//! RegenBlendSystem-fmi3.fmu  the same with the FMI 3.0 description, binaries/x86_64-linux/
 //! RegenBlendVehicle-<schedule>.ssp
 //!                         SystemStructure.ssd of that schedule, resources/parameters.ssv,
 //!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu whose
@@ -25,7 +29,7 @@
 
 use model_description::Version;
 use regenblend::cosim::CoSimParams;
-use regenblend_package::{archive, fmu, ssp, vehicle};
+use regenblend_package::{archive, fmu, ssp, system, vehicle};
 use regenblend_vehicle_fmu::params::{ScheduleChoice, VehicleFmuParams};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -78,7 +82,7 @@ fn pack(libraries: &Path, out: &Path) -> Result<(), Failure> {
             fmi2 = bytes;
         }
     }
-    let vehicle_so = libraries.join("libregenblend_vehicle_fmu.so");
+    let vehicle_so = libraries.join("libregenblend_vehicle.so");
     let files = with_library(
         vehicle::files(),
         &vehicle_so,
@@ -90,6 +94,16 @@ fn pack(libraries: &Path, out: &Path) -> Result<(), Failure> {
     let files = ssp::with_fmus(ssp::files(), fmi2.clone(), vehicle_fmu);
     let bytes = archive::pack(&files).map_err(failed("RegenBlendVehicle.ssp"))?;
     write_archive(&out.join("RegenBlendVehicle.ssp"), &bytes)?;
+    let system_so = libraries.join("libregenblend_system.so");
+    for (version, platform, name) in [
+        (Version::Fmi2, "linux64", "RegenBlendSystem.fmu"),
+        (Version::Fmi3, "x86_64-linux", "RegenBlendSystem-fmi3.fmu"),
+    ] {
+        let files = system::files_for(&system::Parts::default(), version).map_err(failed(name))?;
+        let files = with_library(files, &system_so, platform, "RegenBlendSystem.so")?;
+        let bytes = archive::pack(&files).map_err(failed(name))?;
+        write_archive(&out.join(name), &bytes)?;
+    }
     // One archive per schedule: its SystemStructure.ssd, and a vehicle FMU whose start
     // value is that schedule (for engines that set no Enumeration).
     let models = ssp::Models::default();
