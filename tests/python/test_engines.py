@@ -44,8 +44,8 @@ UDDS_S = 1369.0  # SystemStructure.ssd's DefaultExperiment stopTime
 # The outputs the vehicle and the energy figure use (every Real output is compared).
 OUTPUTS = ["machine.torque", "friction.torque_at_wheels", "battery.current", "energy.battery"]
 # Wh/mile of the closed loop over the UDDS at 0.1 s, as measured (see the module doc).
-WH_PER_MILE = {"libcosim": 242.24333250811125, "ecos": 242.24339009197695}
-MASTER_WH_PER_MILE = 244.96
+WH_PER_MILE = {"libcosim": 246.75377942964693, "ecos": 246.7538067817183}
+MASTER_WH_PER_MILE = 246.74
 MASS = "Vehicle.vehicle.mass"
 
 
@@ -427,9 +427,11 @@ def test_ecos_opens_only_systemstructure_ssd(ecos, tmp_path):
 @pytest.mark.parametrize("engine", ["libcosim", "ecos"])
 def test_the_closed_loop_wh_per_mile_in_each_engine(engine, request, enum_free_ssp):
     """The SSP over the UDDS at 0.1 s (libcosim: the Enumeration-free copy, the same
-    system): Wh/mile as measured today, 242.24 in both (they differ by 2e-7 relative: Ecos'
-    time is the sum of its steps, libcosim's whole nanoseconds), 2.7 below
-    `regenblend_system`'s 244.96, whose master passes RegenBlend's torque within the step."""
+    system): Wh/mile as measured today, 246.75 in both (they differ by 1e-7 relative: Ecos'
+    time is the sum of its steps, libcosim's whole nanoseconds), within 0.01 % of
+    `regenblend_system`'s 246.74, whose master passes RegenBlend's torque within the step:
+    the vehicle detects the Jacobi engines' step of latency from the torques it receives
+    and sends the speed predicted over the step the torque acts on (docs/closed-loop.md)."""
     request.getfixturevalue(engine)
     record = ["RegenBlend.energy.battery", "Vehicle.distance"]
     if engine == "libcosim":
@@ -438,5 +440,4 @@ def test_the_closed_loop_wh_per_mile_in_each_engine(engine, request, enum_free_s
         end = E.ecos_ssp(archive(SSP), STEP_S, UDDS_S, record)
     figure = wh_per_mile(end["RegenBlend.energy.battery"], end["Vehicle.distance"])
     assert figure == pytest.approx(WH_PER_MILE[engine], rel=1e-9), figure
-    assert round(figure, 2) == 242.24
-    assert MASTER_WH_PER_MILE - figure == pytest.approx(2.72, abs=0.01)
+    assert figure == pytest.approx(MASTER_WH_PER_MILE, rel=1e-4)

@@ -50,7 +50,20 @@ def test_each_archive_is_its_schedule_in_the_master_as_the_variant(schedule):
         assert np.array_equal(ours[name], variant[name]), name
 
 
-@pytest.mark.parametrize("schedule", ["udds", "us06", "nycc"])
+def converged_wh_per_mile(schedule):
+    """The closed loop's Wh/mile at a tenth of the shipped step: RegenBlendSystem.fmu (the
+    same coupling as the master, tests/python/test_system_fmu.py) at internal_step 0.01 s,
+    the whole schedule in one DoStep."""
+    from fmpy import simulate_fmu
+    fmu = ROOT / "target" / "fmu" / "RegenBlendSystem.fmu"
+    index = ["udds", "ftp", "us06", "nycc", "hwfet"].index(schedule) + 1
+    r = simulate_fmu(str(fmu), stop_time=STOP_S[schedule], output_interval=STOP_S[schedule],
+                     start_values={"schedule": index, "internal_step": 0.01},
+                     output=["consumption"])
+    return float(r["consumption"][-1])
+
+
+@pytest.mark.parametrize("schedule", SCHEDULES)
 def test_libcosim_and_ecos_run_each_schedule_as_shipped(schedule):
     libcosim, ecos = E.import_libcosim, E.import_ecos
     try:
@@ -64,14 +77,17 @@ def test_libcosim_and_ecos_run_each_schedule_as_shipped(schedule):
             "ecos": E.ecos_ssp(ssp, 0.1, STOP_S[schedule], rec)}
     master = simulate(str(ssp), record=RECORD)
     master_wh = wh_per_mile(master["RegenBlend.energy.battery"][-1], master["Vehicle.distance"][-1])
+    converged = converged_wh_per_mile(schedule)
+    # The same answer under any master: the Gauss-Seidel master and both Jacobi engines at
+    # the shipped 0.1 s within 0.2 % of the step-converged figure (the vehicle detects the
+    # engines' step of latency and sends the speed predicted over the step each torque
+    # acts on; docs/closed-loop.md).
+    assert master_wh == pytest.approx(converged, rel=2e-3), (master_wh, converged)
     for engine, end in runs.items():
         wh = wh_per_mile(end[rec[0]], end[rec[1]])
-        # The schedule's trip (the distance the master's car covers), at the Jacobi
-        # ordering's figure: torques a step late (UDDS -1.1 %, US06 -0.4 %, NYCC -4.3 % of
-        # the master's at 0.1 s, as measured; docs/simulators.md).
+        print(f"{schedule} {engine}: {wh:.3f} Wh/mile, master {master_wh:.3f}, 0.01 s {converged:.3f}")
         assert end[rec[1]] == pytest.approx(master["Vehicle.distance"][-1], rel=2e-3), engine
-        assert wh == pytest.approx(master_wh, rel=5e-2), (engine, wh, master_wh)
-        assert wh < master_wh, (engine, wh, master_wh)
+        assert wh == pytest.approx(converged, rel=2e-3), (engine, wh, converged)
     # The two engines agree (Ecos' time is the sum of its steps, libcosim's whole
     # nanoseconds: 1.8e-6 relative on the NYCC, as measured).
     a, b = (wh_per_mile(runs[e][rec[0]], runs[e][rec[1]]) for e in runs)

@@ -145,13 +145,19 @@ enum Command {
         out: PathBuf,
     },
     /// Pack the closed loop for the car of --params: RegenBlend.fmu, RegenBlend-fmi3.fmu,
-    /// RegenBlendVehicle.fmu and RegenBlendVehicle.ssp in --out, every start value and the
-    /// SSP's parameter set the car's (the quantities both FMUs read from its one entry).
+    /// RegenBlendVehicle.fmu, RegenBlendVehicle.ssp (and one per schedule), RegenBlendSystem.fmu
+    /// and RegenBlendSystem-fmi3.fmu in --out, every start value and the SSP's parameter set
+    /// the car's (the quantities both FMUs read from its one entry).
     System {
         /// The folder of this build's packed archives whose binaries are used (default:
         /// target/fmu beside this executable's target folder).
         #[arg(long)]
         from: Option<PathBuf>,
+        /// A schedule of your own (CSV: time in s, speed, as `schedules/udds.csv`): the
+        /// system FMUs ship it as resources/vehicle/schedules/own.csv and drive it
+        /// (`schedule = own`).
+        #[arg(long)]
+        schedule: Option<PathBuf>,
         /// The folder to write.
         #[arg(long)]
         out: PathBuf,
@@ -240,8 +246,12 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
         }
         Command::Params => print!("{}", template::car_template(&car()?)),
         Command::Fmu { from, out } => fmu::fmu(cli.params.as_deref(), from.as_deref(), &out)?,
-        Command::System { from, out } => {
-            system::system(cli.params.as_deref(), from.as_deref(), &out)?
+        Command::System {
+            from,
+            schedule,
+            out,
+        } => {
+            system::system(cli.params.as_deref(), from.as_deref(), schedule.as_deref(), &out)?
         }
     }
     Ok(())

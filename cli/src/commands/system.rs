@@ -1,7 +1,9 @@
 //! `regenblend --params CAR.toml system --out DIR`: the closed loop packed for one car, from
 //! its car file: `RegenBlend.fmu`, `RegenBlend-fmi3.fmu`, `RegenBlendVehicle.fmu` and
-//! `RegenBlendVehicle.ssp` (both FMI 2.0 FMUs inside), each FMU's start values the car's and
-//! the SSP's parameter set too. The quantities both FMUs read (the vehicle and the
+//! `RegenBlendVehicle.ssp` (both FMI 2.0 FMUs inside), one `RegenBlendVehicle-<schedule>.ssp`
+//! per schedule, and `RegenBlendSystem.fmu` / `RegenBlendSystem-fmi3.fmu` (the loop in one
+//! FMU; with `--schedule FILE` it ships and drives that schedule), each FMU's start values
+//! the car's and the SSP's parameter set too. The quantities both FMUs read (the vehicle and the
 //! modelling options: wheel radius, gear ratio and efficiency, the gear-loss convention, …)
 //! come from the one entry of the car file, so the two cannot disagree. The binaries come
 //! from the packed archives of this build (target/fmu/, or `--from DIR`).
@@ -9,7 +11,8 @@
 use super::fmu::{load, pack_regenblend, replace_files, template_entries, write_bytes};
 use super::io::make_dir;
 use crate::error::CliError;
-use regenblend_package::{archive, ssp, vehicle};
+use model_description::Version;
+use regenblend_package::{archive, ssp, system as system_fmu, vehicle};
 use regenblend_vehicle_fmu::params::{ScheduleChoice, VehicleFmuParams};
 use std::path::{Path, PathBuf};
 
@@ -21,7 +24,12 @@ fn template(from: Option<&Path>, name: &str) -> Result<PathBuf, CliError> {
     )?)
 }
 
-pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Result<(), CliError> {
+pub fn system(
+    car_path: Option<&Path>,
+    from: Option<&Path>,
+    schedule: Option<&Path>,
+    out: &Path,
+) -> Result<(), CliError> {
     let car_path = car_path.ok_or(CliError::MissingArgument(
         "regenblend system needs --params CAR.toml",
     ))?;
@@ -78,10 +86,43 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
         let name = ssp::schedule_archive(schedule);
         write_bytes(&out.join(name), &archive::pack(&files)?)?;
     }
+    // The loop in one FMU, both standards.
+    let own = match schedule {
+        Some(path) => Some(std::fs::read(path).map_err(|source| CliError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?),
+        None => None,
+    };
+    let parts = system_fmu::Parts {
+        regenblend: set,
+        vehicle: vehicle_params,
+        map: map.as_ref().map(|(n, b)| (n.as_str(), b.as_slice())),
+        own_schedule: own.as_deref(),
+    };
+    for (file, version) in [
+        ("RegenBlendSystem.fmu", Version::Fmi2),
+        ("RegenBlendSystem-fmi3.fmu", Version::Fmi3),
+    ] {
+        let entries = template_entries(&template(from, file)?, |_| match version {
+            Version::Fmi2 => ("guid", regenblend_system_fmu::guid().to_string()),
+            Version::Fmi3 => (
+                "instantiationToken",
+                regenblend_system_fmu::instantiation_token().to_string(),
+            ),
+        })?;
+        let written = system_fmu::files_for(&parts, version)?;
+        // Only the binaries of the template stay: every resource is the car's.
+        let entries = entries
+            .into_iter()
+            .filter(|(n, _)| n.starts_with("binaries/"))
+            .collect();
+        write_bytes(&out.join(file), &archive::pack(&replace_files(entries, written, &[]))?)?;
+    }
     eprintln!(
         "wrote {}/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu, \
-         RegenBlendVehicle.ssp and RegenBlendVehicle-<schedule>.ssp for {name} ({}): every \
-         start value and {} the car's{}",
+         RegenBlendVehicle.ssp, RegenBlendVehicle-<schedule>.ssp, RegenBlendSystem.fmu and \
+         RegenBlendSystem-fmi3.fmu for {name} ({}): every start value and {} the car's{}",
         out.display(),
         car_path.display(),
         ssp::PARAMETER_SET,
