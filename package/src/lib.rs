@@ -4,7 +4,7 @@
 //! - [`fmu`]: the files of `RegenBlend.fmu` / `RegenBlend-fmi3.fmu` besides their
 //!   binaries, for any parameter set (the default FMU's and `regenblend fmu`'s);
 //! - [`vehicle`]: the files of `RegenBlendVehicle.fmu` besides its binaries;
-//! - [`ssp`]: `RegenBlendVehicle.ssp`'s system structure descriptions and parameter set.
+//! - [`ssp`]: `RegenBlendVehicle.ssp`'s system structure descriptions and its components' parameter sets.
 //!
 //! `cargo build --release` packs `target/fmu/` through the binary `pack-fmus` (run by the
 //! workspace's `build.rs` after its nested build of the libraries); `scripts/package.sh`

@@ -1,19 +1,28 @@
-//! `RegenBlendVehicle.ssp` (SSP 1.0): the system structure descriptions and the parameter
-//! set, written from the two FMUs' variable tables.
+//! `RegenBlendVehicle.ssp` (SSP 1.0): the system structure descriptions and the two
+//! components' parameter sets, written from the two FMUs' variable tables.
 //!
 //! ```text
 //! SystemStructure.ssd          the default variant: the UDDS
 //! udds.ssd ftp.ssd us06.ssd nycc.ssd hwfet.ssd   one variant per schedule
 //! resources/RegenBlend.fmu
 //! resources/RegenBlendVehicle.fmu
-//! resources/parameters.ssv    every parameter of both FMUs: Table I, or the car's values
+//! resources/RegenBlend.ssv     every settable parameter of RegenBlend.fmu   } Table I, or
+//! resources/Vehicle.ssv        every one of the vehicle's but its schedule  } the car's values
 //! ```
 //!
 //! Each SSD holds the two components with a connector for every input and output, the five
-//! connections (speed and demands to RegenBlend, torques to the vehicle), two parameter
-//! bindings at the system level — `resources/parameters.ssv`, then inline the variant's
-//! `Vehicle.schedule` (a later binding at the same level takes priority, SSP 1.0 §5.3.3) —
-//! and a DefaultExperiment over the schedule's length.
+//! connections (speed and demands to RegenBlend, torques to the vehicle), and a
+//! DefaultExperiment over the schedule's length. Each component binds its own parameter set
+//! (`ssd:Component/ssd:ParameterBindings`): `resources/<component>.ssv`, whose names are the
+//! FMU's own variable names, unprefixed; the Vehicle's then binds inline the variant's
+//! `schedule` (a later binding at the same level takes priority, SSP 1.0). The quantities
+//! both FMUs read (the vehicle, the modelling options) are in both sets, from the one value
+//! of the car. Nothing is bound at the System level: libcosim and Ecos read the bindings of
+//! Components only (docs/simulators.md), and libcosim ignores a binding's `prefix`, so only
+//! a component's own set with bare names reaches them. libcosim applies a component's first
+//! set (its SSV: the schedule is the FMU's start there, which is what
+//! `RegenBlendVehicle-<schedule>.ssp` is for), Ecos the sets that `init` names (the car's
+//! name, [`Models::name`]: both SSVs carry it, the schedule's set is named after the schedule).
 //!
 //! What OMSimulator (3.0) needs beside SSP 1.0, which every other reader ignores or reads
 //! alike:
@@ -44,10 +53,13 @@ pub const REGENBLEND: &str = "RegenBlend";
 pub const VEHICLE: &str = "Vehicle";
 /// The system's name.
 pub const SYSTEM: &str = "RegenBlendVehicle";
-/// Archive paths of the two FMUs and the parameter set.
+/// Archive paths of the two FMUs and of each component's parameter set.
 pub const REGENBLEND_FMU: &str = "resources/RegenBlend.fmu";
 pub const VEHICLE_FMU: &str = "resources/RegenBlendVehicle.fmu";
-pub const PARAMETER_SET: &str = "resources/parameters.ssv";
+pub const REGENBLEND_SSV: &str = "resources/RegenBlend.ssv";
+pub const VEHICLE_SSV: &str = "resources/Vehicle.ssv";
+/// The parameter sets of an archive, [`REGENBLEND`]'s then [`VEHICLE`]'s.
+pub const PARAMETER_SETS: [&str; 2] = [REGENBLEND_SSV, VEHICLE_SSV];
 /// The default SSD.
 pub const DEFAULT_SSD: &str = "SystemStructure.ssd";
 /// Type of OMSimulator's annotation of a System (its exports write it so).
@@ -82,22 +94,25 @@ pub const CONNECTIONS: [(&str, &str, &str, &str); 5] = [
     ),
 ];
 
-/// One FMU's side of the system: its component name, archive path, variables and start
-/// model.
+/// One FMU's side of the system: its component name, archive path, parameter set's path,
+/// variables, enumeration types, units and start model.
 struct Side<M: 'static> {
     name: &'static str,
     source: &'static str,
+    ssv: &'static str,
     variables: &'static [Variable<M>],
+    types: &'static [&'static EnumType],
+    units: &'static [Unit],
     start: M,
 }
 
 /// The two FMUs a system is packed with, as start models (their parameters are what the
-/// parameter set binds), and the parameter set's name.
+/// parameter sets bind), and the parameter sets' name.
 #[derive(Debug, Clone)]
 pub struct Models {
     pub regenblend: RegenBlend,
     pub vehicle: Vehicle,
-    /// The `name` of the parameter set (the car's).
+    /// The `name` of both parameter sets (the car's).
     pub name: String,
 }
 
@@ -116,7 +131,10 @@ fn regenblend(start: RegenBlend) -> Side<RegenBlend> {
     Side {
         name: REGENBLEND,
         source: REGENBLEND_FMU,
+        ssv: REGENBLEND_SSV,
         variables: model_description::VARIABLES,
+        types: &model_description::TYPES,
+        units: &model_description::units::UNITS,
         start,
     }
 }
@@ -125,9 +143,18 @@ fn vehicle(start: Vehicle) -> Side<Vehicle> {
     Side {
         name: VEHICLE,
         source: VEHICLE_FMU,
+        ssv: VEHICLE_SSV,
         variables: regenblend_vehicle_fmu::table::VARIABLES,
+        types: &regenblend_vehicle_fmu::table::TYPES,
+        units: &regenblend_vehicle_fmu::table::UNITS,
         start,
     }
+}
+
+/// A parameter set bound inline in a component: its name and its (variable, type, value).
+struct Inline<'a> {
+    name: &'a str,
+    parameters: Vec<(&'a str, Type, Value)>,
 }
 
 /// The SSP type element of a variable: (element, attribute name, attribute value).
@@ -159,7 +186,9 @@ impl<M> Side<M> {
             .filter(|v| v.causality == Causality::Parameter && v.is_settable())
     }
 
-    fn write_component(&self, x: &mut Xml) {
+    /// The component: its connectors, then its parameter bindings: its SSV, and inline the
+    /// set `inline`, if any.
+    fn write_component(&self, x: &mut Xml, inline: Option<&Inline>) {
         x.start(
             "ssd:Component",
             &[
@@ -179,15 +208,57 @@ impl<M> Side<M> {
             x.end("ssd:Connector");
         }
         x.end("ssd:Connectors");
+        x.start("ssd:ParameterBindings", &[]);
+        x.empty("ssd:ParameterBinding", &[("source", self.ssv)]);
+        if let Some(set) = inline {
+            x.start("ssd:ParameterBinding", &[]);
+            x.start("ssd:ParameterValues", &[]);
+            x.start(
+                "ssv:ParameterSet",
+                &[("version", "1.0"), ("name", set.name)],
+            );
+            x.start("ssv:Parameters", &[]);
+            for &(name, ty, value) in &set.parameters {
+                write_value(x, name, ty, value);
+            }
+            x.end("ssv:Parameters");
+            x.end("ssv:ParameterSet");
+            x.end("ssd:ParameterValues");
+            x.end("ssd:ParameterBinding");
+        }
+        x.end("ssd:ParameterBindings");
         x.end("ssd:Component");
     }
 
-    /// `<ssv:Parameter>` of every settable parameter at its start value, but `skip`.
-    fn write_parameters(&self, x: &mut Xml, skip: &[&str]) {
+    /// The component's parameter set, named `name`: `<ssv:Parameter>` of every settable
+    /// parameter at its start value but `skip`, under the FMU's own variable names, with
+    /// the FMU's enumeration types and units.
+    fn parameter_set(&self, name: &str, skip: &[&str]) -> String {
+        let mut x = Xml::new();
+        x.start(
+            "ssv:ParameterSet",
+            &[
+                ("xmlns:ssc", NS_SSC),
+                ("xmlns:ssv", NS_SSV),
+                ("version", "1.0"),
+                ("name", name),
+                (
+                    "generationTool",
+                    concat!("regenblend-vehicle-fmu ", env!("CARGO_PKG_VERSION")),
+                ),
+            ],
+        );
+        x.start("ssv:Parameters", &[]);
         for v in self.parameters().filter(|v| !skip.contains(&v.name)) {
-            let name = format!("{}.{}", self.name, v.name);
-            write_value(x, &name, v.ty, (v.get)(&self.start));
+            write_value(&mut x, v.name, v.ty, (v.get)(&self.start));
         }
+        x.end("ssv:Parameters");
+        write_enumerations(&mut x, "ssv:Enumerations", self.types);
+        let mut units = self.units.to_vec();
+        units.sort_by(|a, b| a.name.cmp(b.name));
+        write_units(&mut x, "ssv:Units", &units);
+        x.end("ssv:ParameterSet");
+        x.finish()
     }
 }
 
@@ -323,27 +394,15 @@ pub fn system_structure(schedule: ScheduleChoice, name: &str) -> String {
             ),
         ],
     );
-    x.start("ssd:ParameterBindings", &[]);
-    x.empty("ssd:ParameterBinding", &[("source", PARAMETER_SET)]);
-    x.start("ssd:ParameterBinding", &[]);
-    x.start("ssd:ParameterValues", &[]);
-    x.start(
-        "ssv:ParameterSet",
-        &[("version", "1.0"), ("name", schedule.name())],
-    );
-    x.start("ssv:Parameters", &[]);
-    let parameter = format!("{VEHICLE}.schedule");
+    x.start("ssd:Elements", &[]);
+    rb.write_component(&mut x, None);
     let schedule_type = Type::Enumeration(&regenblend_vehicle_fmu::table::SCHEDULE);
     let value = Value::Integer(schedule.value());
-    write_value(&mut x, &parameter, schedule_type, value);
-    x.end("ssv:Parameters");
-    x.end("ssv:ParameterSet");
-    x.end("ssd:ParameterValues");
-    x.end("ssd:ParameterBinding");
-    x.end("ssd:ParameterBindings");
-    x.start("ssd:Elements", &[]);
-    rb.write_component(&mut x);
-    veh.write_component(&mut x);
+    let binding = Inline {
+        name: schedule.name(),
+        parameters: vec![(SCHEDULE, schedule_type, value)],
+    };
+    veh.write_component(&mut x, Some(&binding));
     x.end("ssd:Elements");
     x.start("ssd:Connections", &[]);
     for (se, sc, ee, ec) in CONNECTIONS {
@@ -454,36 +513,27 @@ fn write_oms_experiment(x: &mut Xml, name: &str) {
     );
 }
 
-/// `resources/parameters.ssv`: every settable parameter of both FMUs at its start value in
-/// `models` (for the default system Table I and the documented defaults, for a car its
-/// values) but `Vehicle.schedule`, which each SSD sets; the set is named `models.name`.
-pub fn parameter_set(models: &Models) -> String {
+/// The vehicle's parameter that each SSD binds inline (its variant's schedule), left out of
+/// [`VEHICLE_SSV`].
+pub const SCHEDULE: &str = "schedule";
+
+/// The components' parameter sets as (archive path, text): [`REGENBLEND_SSV`], every
+/// settable parameter of RegenBlend.fmu, and [`VEHICLE_SSV`], every one of the vehicle's but
+/// its [`SCHEDULE`], which each SSD sets; each at its start value in `models` (for the
+/// default system Table I and the documented defaults, for a car its values), under the
+/// FMU's own variable names, and named `models.name`.
+pub fn parameter_sets(models: &Models) -> Vec<(String, String)> {
     let (rb, veh) = (
         regenblend(models.regenblend.clone()),
         vehicle(models.vehicle.clone()),
     );
-    let mut x = Xml::new();
-    x.start(
-        "ssv:ParameterSet",
-        &[
-            ("xmlns:ssc", NS_SSC),
-            ("xmlns:ssv", NS_SSV),
-            ("version", "1.0"),
-            ("name", &models.name),
-            (
-                "generationTool",
-                concat!("regenblend-vehicle-fmu ", env!("CARGO_PKG_VERSION")),
-            ),
-        ],
-    );
-    x.start("ssv:Parameters", &[]);
-    rb.write_parameters(&mut x, &[]);
-    veh.write_parameters(&mut x, &["schedule"]);
-    x.end("ssv:Parameters");
-    write_enumerations(&mut x, "ssv:Enumerations", &all_types());
-    write_units(&mut x, "ssv:Units", &all_units());
-    x.end("ssv:ParameterSet");
-    x.finish()
+    vec![
+        (rb.ssv.to_string(), rb.parameter_set(&models.name, &[])),
+        (
+            veh.ssv.to_string(),
+            veh.parameter_set(&models.name, &[SCHEDULE]),
+        ),
+    ]
 }
 
 /// Every generated SSP file of the default system as (archive path, text) ([`files_for`]).
@@ -494,15 +544,13 @@ pub fn files() -> Vec<(String, String)> {
 /// The archive of one schedule, `RegenBlendVehicle-<schedule>.ssp`: the generated files of
 /// a system of `models` whose `SystemStructure.ssd` follows `schedule` (its only SSD; the
 /// vehicle FMU put beside it carries that schedule as its start value, so an engine that
-/// reads no Enumeration and no parameter binding runs it as well).
+/// sets no Enumeration or applies only the component's parameter set, not the schedule's
+/// binding beside it, runs it as well).
 pub fn schedule_files_for(models: &Models, schedule: ScheduleChoice) -> Vec<(String, String)> {
-    vec![
-        (
-            DEFAULT_SSD.to_string(),
-            system_structure(schedule, &ssd_name(Some(schedule))),
-        ),
-        (PARAMETER_SET.to_string(), parameter_set(models)),
-    ]
+    let ssd = system_structure(schedule, &ssd_name(Some(schedule)));
+    let mut out = vec![(DEFAULT_SSD.to_string(), ssd)];
+    out.extend(parameter_sets(models));
+    out
 }
 
 /// An SSP archive's files: the generated `texts` ([`files_for`], [`schedule_files_for`])
@@ -527,14 +575,12 @@ pub fn schedule_archive(schedule: ScheduleChoice) -> String {
 }
 
 /// Every generated SSP file of a system of `models` as (archive path, text): the SSDs and
-/// the SSV (the two FMUs' archives are added beside them, [`REGENBLEND_FMU`] and
+/// the two SSVs (the two FMUs' archives are added beside them, [`REGENBLEND_FMU`] and
 /// [`VEHICLE_FMU`]).
 pub fn files_for(models: &Models) -> Vec<(String, String)> {
     let default = system_structure(ScheduleChoice::default(), &ssd_name(None));
-    let mut out = vec![
-        (DEFAULT_SSD.to_string(), default),
-        (PARAMETER_SET.to_string(), parameter_set(models)),
-    ];
+    let mut out = vec![(DEFAULT_SSD.to_string(), default)];
+    out.extend(parameter_sets(models));
     for s in ScheduleChoice::ALL {
         let text = system_structure(s, &ssd_name(Some(s)));
         out.push((format!("{}.ssd", s.name()), text));

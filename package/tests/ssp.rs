@@ -1,11 +1,14 @@
 //! The SSP's generated files: every connection joins an output to an input of the same
-//! type and unit, each schedule variant sets its schedule and its length, and the parameter
-//! set holds every settable parameter of both FMUs at its start value.
+//! type and unit, each schedule variant sets its schedule (inline, on the Vehicle component)
+//! and its length, each component binds its own parameter set and nothing is bound at the
+//! System level, and the two parameter sets hold every settable parameter of their FMU at
+//! its start value under the FMU's own names.
 
 use fmi_layer::{Causality, Type};
 use regenblend::items::Items;
 use regenblend_package::ssp::{
-    files, parameter_set, ssd_name, system_structure, CONNECTIONS, REGENBLEND, VEHICLE,
+    files, parameter_sets, ssd_name, system_structure, CONNECTIONS, PARAMETER_SETS, REGENBLEND,
+    VEHICLE,
 };
 use regenblend_vehicle_fmu::params::ScheduleChoice;
 
@@ -31,6 +34,11 @@ fn variable(component: &str, name: &str) -> (Causality, Option<&'static str>) {
             None
         },
     )
+}
+
+/// `text` without its line breaks and indentation.
+fn squash(text: &str) -> String {
+    text.lines().map(str::trim_start).collect()
 }
 
 #[test]
@@ -80,11 +88,28 @@ fn each_variant_sets_its_schedule_and_runs_its_length() {
     for s in ScheduleChoice::ALL {
         let text = system_structure(s, &ssd_name(Some(s)));
         let value = s.value();
+        // The Vehicle component binds its SSV, then inline its variant's schedule by the
+        // FMU's own name; RegenBlend its SSV only; the System nothing.
+        let flat = squash(&text);
         let binding = format!(
-            "<ssv:Parameter name=\"Vehicle.schedule\" description=\"Schedule: {}\">\n                <ssv:Integer value=\"{value}\"/>",
+            "</ssd:Connectors><ssd:ParameterBindings>\
+             <ssd:ParameterBinding source=\"resources/Vehicle.ssv\"/><ssd:ParameterBinding>\
+             <ssd:ParameterValues><ssv:ParameterSet version=\"1.0\" name=\"{0}\">\
+             <ssv:Parameters><ssv:Parameter name=\"schedule\" description=\"Schedule: {0}\">\
+             <ssv:Integer value=\"{value}\"/></ssv:Parameter></ssv:Parameters>\
+             </ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>\
+             </ssd:ParameterBindings></ssd:Component>",
             s.name()
         );
-        assert!(text.contains(&binding), "{s:?}");
+        assert!(flat.contains(&binding), "{s:?}");
+        assert!(flat.contains(
+            "</ssd:Connectors><ssd:ParameterBindings>\
+             <ssd:ParameterBinding source=\"resources/RegenBlend.ssv\"/>\
+             </ssd:ParameterBindings></ssd:Component><ssd:Component name=\"Vehicle\""
+        ));
+        assert_eq!(text.matches("<ssd:ParameterBindings>").count(), 2, "{s:?}");
+        assert_eq!(text.matches("<ssd:ParameterBinding ").count(), 2, "{s:?}");
+        assert!(!text.contains("Vehicle.schedule") && !text.contains("prefix="));
         let name = format!("name=\"RegenBlendVehicle_{}\"", s.name().to_uppercase());
         assert!(text.contains(&name), "{s:?}");
         let stop = regenblend::schedule::builtin(s.name())
@@ -128,9 +153,13 @@ fn each_variant_sets_its_schedule_and_runs_its_length() {
 }
 
 #[test]
-fn the_parameter_set_holds_every_settable_parameter_but_the_schedule() {
-    let text = parameter_set(&regenblend_package::ssp::Models::default());
-    let count = |v: &[&str]| v.len();
+fn each_parameter_set_holds_its_fmus_settable_parameters_under_their_own_names() {
+    let sets = parameter_sets(&regenblend_package::ssp::Models::default());
+    assert_eq!(
+        sets.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(),
+        PARAMETER_SETS
+    );
+    let (rb_text, veh_text) = (&sets[0].1, &sets[1].1);
     let rb: Vec<_> = model_description::VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Parameter && v.is_settable())
@@ -141,28 +170,27 @@ fn the_parameter_set_holds_every_settable_parameter_but_the_schedule() {
         .filter(|v| v.causality == Causality::Parameter)
         .map(|v| v.name)
         .collect();
-    for name in &rb {
+    for (text, names, skip) in [(rb_text, &rb, None), (veh_text, &veh, Some("schedule"))] {
+        assert!(text.contains("<ssv:ParameterSet xmlns:ssc=") && text.contains("name=\"TableI\""));
+        for name in names.iter().filter(|n| Some(**n) != skip) {
+            assert!(
+                text.contains(&format!("<ssv:Parameter name=\"{name}\"")),
+                "{name}"
+            );
+        }
+        let count = names.len() - usize::from(skip.is_some());
+        assert_eq!(text.matches("<ssv:Parameter ").count(), count);
+        // Bare names: no component prefix (libcosim ignores a binding's `prefix`).
+        assert!(!text.contains("name=\"RegenBlend.") && !text.contains("name=\"Vehicle."));
         assert!(
-            text.contains(&format!("<ssv:Parameter name=\"RegenBlend.{name}\"")),
-            "{name}"
+            !text.contains("<ssv:Enumeration "),
+            "OMSimulator ignores them"
         );
     }
-    for name in veh.iter().filter(|n| **n != "schedule") {
-        assert!(
-            text.contains(&format!("<ssv:Parameter name=\"Vehicle.{name}\"")),
-            "{name}"
-        );
-    }
-    assert!(!text.contains("Vehicle.schedule"));
-    assert_eq!(
-        text.matches("<ssv:Parameter ").count(),
-        count(&rb) + count(&veh) - 1
-    );
-    // Table I values as the libraries define them.
-    assert!(text.contains("<ssv:Parameter name=\"Vehicle.vehicle.gear_ratio\">\n      <ssv:Real value=\"8.125\" unit=\"1\"/>"));
-    assert!(text.contains("<ssv:Parameter name=\"RegenBlend.strategy\" description=\"Strategy: optimal\">\n      <ssv:Integer value=\"5\"/>"));
-    assert!(
-        !text.contains("<ssv:Enumeration "),
-        "OMSimulator ignores them"
-    );
+    assert!(!veh_text.contains("<ssv:Parameter name=\"schedule\""));
+    // The quantities both FMUs read: one value in both sets (Table I's gear ratio).
+    let gear =
+        "<ssv:Parameter name=\"vehicle.gear_ratio\">\n      <ssv:Real value=\"8.125\" unit=\"1\"/>";
+    assert!(rb_text.contains(gear) && veh_text.contains(gear));
+    assert!(rb_text.contains("<ssv:Parameter name=\"strategy\" description=\"Strategy: optimal\">\n      <ssv:Integer value=\"5\"/>"));
 }

@@ -146,7 +146,7 @@ enum Command {
     },
     /// Pack the closed loop for the car of --params: RegenBlend.fmu, RegenBlend-fmi3.fmu,
     /// RegenBlendVehicle.fmu and RegenBlendVehicle.ssp in --out, every start value and the
-    /// SSP's parameter set the car's (the quantities both FMUs read from its one entry).
+    /// SSP's parameter sets the car's (the quantities both FMUs read from its one entry).
     System {
         /// The folder of this build's packed archives whose binaries are used (default:
         /// target/fmu beside this executable's target folder).

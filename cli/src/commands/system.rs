@@ -1,9 +1,9 @@
 //! `regenblend --params CAR.toml system --out DIR`: the closed loop packed for one car, from
 //! its car file: `RegenBlend.fmu`, `RegenBlend-fmi3.fmu`, `RegenBlendVehicle.fmu` and
 //! `RegenBlendVehicle.ssp` (both FMI 2.0 FMUs inside), each FMU's start values the car's and
-//! the SSP's parameter set too. The quantities both FMUs read (the vehicle and the
-//! modelling options: wheel radius, gear ratio and efficiency, the gear-loss convention, …)
-//! come from the one entry of the car file, so the two cannot disagree. The binaries come
+//! the SSP's parameter sets (one per component) too. The quantities both FMUs read (the
+//! vehicle and the modelling options: wheel radius, gear ratio and efficiency, the gear-loss
+//! convention, …) come from the one entry of the car file, so the two cannot disagree. The binaries come
 //! from the packed archives of this build (target/fmu/, or `--from DIR`).
 
 use super::fmu::{load, pack_regenblend, replace_files, template_entries, write_bytes};
@@ -84,7 +84,7 @@ pub fn system(car_path: Option<&Path>, from: Option<&Path>, out: &Path) -> Resul
          start value and {} the car's{}",
         out.display(),
         car_path.display(),
-        ssp::PARAMETER_SET,
+        ssp::PARAMETER_SETS.join(" and "),
         map.as_ref().map_or(String::new(), |(n, _)| format!(
             "; machine: the measured map {n}"
         ))

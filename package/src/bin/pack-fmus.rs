@@ -10,12 +10,13 @@
 //! RegenBlend-fmi3.fmu     the same with the FMI 3.0 description, binaries/x86_64-linux/
 //! RegenBlendVehicle.fmu   modelDescription.xml, binaries/linux64/RegenBlendVehicle.so,
 //!                         resources/params.toml, resources/schedules/<name>.csv
-//! RegenBlendVehicle.ssp   SystemStructure.ssd, <schedule>.ssd, resources/parameters.ssv,
-//!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu
+//! RegenBlendVehicle.ssp   SystemStructure.ssd, <schedule>.ssd, resources/RegenBlend.ssv,
+//!                         resources/Vehicle.ssv, resources/RegenBlend.fmu,
+//!                         resources/RegenBlendVehicle.fmu
 //! RegenBlendVehicle-<schedule>.ssp
-//!                         SystemStructure.ssd of that schedule, resources/parameters.ssv,
-//!                         resources/RegenBlend.fmu, resources/RegenBlendVehicle.fmu whose
-//!                         start value is that schedule
+//!                         SystemStructure.ssd of that schedule, resources/RegenBlend.ssv,
+//!                         resources/Vehicle.ssv, resources/RegenBlend.fmu,
+//!                         resources/RegenBlendVehicle.fmu whose start value is that schedule
 //! ```
 //!
 //! Each archive is written with the fixed mtime of its entries (1980-01-01 00:00:00 UTC):
