@@ -36,20 +36,20 @@ sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "python"))
 from regenblend_system import RECORD, Master, openloop, plot_run, read_system, summary  # noqa: E402
 from regenblend_fmu import SCHEDULES, wh_per_mile  # noqa: E402
 from regenblend_system.metrics import KMH  # noqa: E402
+from regenblend_system.ssp import fmpy_parameter_set  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def fmpy_simulate_ssp(ssp, step, latency):
     """The default SSD through FMPy's own simulate_ssp: bindings are not applied by it, so
-    the parameter set is passed explicitly (its enumerations left out: FMPy sets them with
-    int(value), and the FMUs' resources hold the same defaults)."""
+    the components' parameter sets are passed explicitly, named "Component.variable"
+    (`fmpy_parameter_set`; enumerations are ssv:Integer, which FMPy sets with int(value))."""
     from fmpy.ssp.simulation import simulate_ssp
-    from fmpy.ssp.ssd import Parameter, read_ssv
+    from fmpy.ssp.ssd import Parameter
 
     system = read_system(ssp)
-    params = read_ssv(ssp, resource="resources/parameters.ssv")
-    params.parameters = [p for p in params.parameters if p.type != "Enumeration"]
+    params = fmpy_parameter_set(ssp)
     params.parameters.append(Parameter(name="Vehicle.driver.latency_steps", type="Integer",
                                        value=str(latency)))
     r = simulate_ssp(ssp, stop_time=system.stop_time, step_size=step, parameter_set=params)

@@ -2,7 +2,8 @@
 Table I's, packed from its one car file, in the project's master and in OMSimulator.
 
 - every archive holds the car's values: the two FMUs' start values and the SSP's parameter
-  set, the quantities both FMUs read (wheel radius, gear ratio and efficiency, …) one value;
+  sets (one per component, named after the car), the quantities both FMUs read (wheel
+  radius, gear ratio and efficiency, …) one value;
 - the SSP's closed loop runs with no warning of the master (nothing overridden, nothing
   disagreeing) and gives the open-loop study's Wh/mile of the same car (the 0.1 s step's
   bound of docs/closed-loop.md, 1 %), in OMSimulator the master's to 1e-6;
@@ -68,7 +69,8 @@ def test_every_archive_holds_the_cars_values(system):
         for var, value in SHARED.items():
             assert s.parameters[f"{comp}.{var}"].value == value, (comp, var)
     with zipfile.ZipFile(out / "RegenBlendVehicle.ssp") as z:
-        assert b'name="1850 kg hatchback"' in z.read("resources/parameters.ssv")
+        for ssv in ("resources/RegenBlend.ssv", "resources/Vehicle.ssv"):
+            assert b'name="1850 kg hatchback"' in z.read(ssv), ssv
         assert z.read("resources/RegenBlend.fmu") == (out / "RegenBlend.fmu").read_bytes()
 
 
@@ -122,7 +124,7 @@ def test_the_master_warns_of_an_overriding_parameter_set_and_of_disagreeing_fmus
         simulate(str(mixed), stop_time=1.0, record=RECORD)
     text = [str(w.message) for w in caught]
     assert any("RegenBlend: its FMU carries vehicle.gear_ratio = 9.1, the SSP's parameter "
-               "set resources/parameters.ssv overrides it with 8.125" in t for t in text), text
+               "set resources/RegenBlend.ssv overrides it with 8.125" in t for t in text), text
     # A shared quantity set for one FMU only: both values named.
     with pytest.warns(UserWarning) as caught:
         simulate(str(table_i), stop_time=1.0, record=RECORD,

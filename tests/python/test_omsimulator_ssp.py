@@ -13,10 +13,11 @@ say), as built (target/fmu) and as distributed (target/dist):
   oms_status_error`), and RegenBlend reports a range episode's start from the call that
   evaluates it, fmi2GetReal there, so at that step the vehicle is passed the previous torque
   (tested: exactly at the warned steps, nowhere else);
-- every parameter of the parameter set is applied, enumerations included (ssv:Integer): a
-  set with every value moved off its default reads back so from OMSimulator's parameter
-  columns;
-- a changed parameter in the SSV moves OMSimulator's result exactly as it moves ours.
+- every parameter of the components' parameter sets is applied (each bound in its
+  ssd:Component, resources/<component>.ssv with the FMU's own names), enumerations included
+  (ssv:Integer): sets with every value moved off its default read back so from OMSimulator's
+  parameter columns;
+- a changed parameter in the SSVs moves OMSimulator's result exactly as it moves ours.
 (The SSDs validate against the SSP 1.0 schema: test_vehicle_ssp.py, test_platforms_vehicle.py.)
 """
 
@@ -152,23 +153,29 @@ def test_the_us06_runs_as_in_regenblend_system_until_omsimulator_drops_a_warned_
     assert np.max(gap) <= TOLERANCE * scale
 
 
+# Each component's parameter set in the archive.
+SSVS = {"resources/RegenBlend.ssv": "RegenBlend", "resources/Vehicle.ssv": "Vehicle"}
+
+
 def edited_ssp(ssp, out, edit):
-    """A copy of `ssp` whose parameter set is `edit(ssv root)`."""
+    """A copy of `ssp` whose components' parameter sets are each `edit(component, ssv
+    root)`."""
     with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(out, "w") as w:
         for item in z.infolist():
             data = z.read(item.filename)
-            if item.filename == "resources/parameters.ssv":
+            if item.filename in SSVS:
                 root = etree.fromstring(data)
-                edit(root)
+                edit(SSVS[item.filename], root)
                 data = etree.tostring(root, xml_declaration=True, encoding="UTF-8")
             w.writestr(item, data)
     return out
 
 
-def parameters(root):
-    """The ssv:Parameter elements with their one value element."""
+def parameters(component, root):
+    """The ssv:Parameter elements of a component's set, as "Component.variable", with their
+    one value element."""
     for p in root.findall("ssv:Parameters/ssv:Parameter", NS):
-        yield p.get("name"), p[0]
+        yield f"{component}.{p.get('name')}", p[0]
 
 
 def variables_of(ssp, tmp):
@@ -205,8 +212,8 @@ def test_every_parameter_of_the_set_is_applied_enumerations_included(tmp_path):
     variables = variables_of(ssp, tmp_path)
     expected = {}
 
-    def move_all(root):
-        for name, element in parameters(root):
+    def move_all(component, root):
+        for name, element in parameters(component, root):
             element.set("value", moved(variables[name], element.get("value")))
             expected[name] = element.get("value")
     edited = edited_ssp(ssp, tmp_path / "moved.ssp", move_all)
@@ -227,8 +234,8 @@ def test_every_parameter_of_the_set_is_applied_enumerations_included(tmp_path):
 def test_a_changed_parameter_moves_omsimulator_as_it_moves_regenblend_system(tmp_path):
     ssp = ssp_of("development")
 
-    def edit(root):
-        for name, element in parameters(root):
+    def edit(component, root):
+        for name, element in parameters(component, root):
             if name.endswith(".vehicle.gear_ratio"):  # both FMUs' copy of Table I's
                 element.set("value", "9.5")
             if name == "RegenBlend.strategy":

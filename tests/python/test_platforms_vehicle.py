@@ -11,7 +11,7 @@ static checks are test_platforms_macos.py's.
   modelDescription.xml declares; the win64 PE export table lists the same functions and
   imports Windows system DLLs only; no debug sections; FMPy's validator accepts both.
 - The SSPs: the development SSP's entries byte for byte but the two FMUs, which are the dist
-  archives; packed reproducibly; every SSD and the SSV validate against the SSP 1.0 schema;
+  archives; packed reproducibly; every SSD and both SSVs validate against the SSP 1.0 schema;
   the project's Gauss-Seidel master (python/regenblend_system, linux64) gives the same
   results from the dist SSP as from the development SSP.
 - Under wine and under qemu-user: tests/c/loop.c built with mingw runs the closed loop of both
@@ -190,11 +190,13 @@ def test_ssp_validates_against_the_ssp_1_0_schema():
             assert ssd_schema.validate(root), (name, ssd_schema.error_log)
             assert root.get("version") == "1.0"
             read_system(SSP, name)  # validating, with its bindings read
-        ssv = etree.fromstring(z.read("resources/parameters.ssv"))
-        assert ssv_schema.validate(ssv), ssv_schema.error_log
+        for source in ("resources/RegenBlend.ssv", "resources/Vehicle.ssv"):
+            ssv = etree.fromstring(z.read(source))
+            assert ssv_schema.validate(ssv), (source, ssv_schema.error_log)
     ssd = read_ssd(str(SSP), validate=True)
     assert {c.name for c in ssd.system.elements} == {"RegenBlend", "Vehicle"}
-    assert len(read_ssv(str(SSP), resource="resources/parameters.ssv", validate=True).parameters) > 40
+    for source in ("resources/RegenBlend.ssv", "resources/Vehicle.ssv"):
+        assert len(read_ssv(str(SSP), resource=source, validate=True).parameters) > 15, source
 
 
 def test_master_gives_the_same_results_from_the_dist_ssp_as_from_the_development_ssp():

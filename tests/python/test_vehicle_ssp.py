@@ -22,12 +22,14 @@ from conftest import CLI, ROOT, Instance
 sys.path.insert(0, str(ROOT / "python"))
 from regenblend_system import RECORD, Master, openloop, read_system, reversals_per_minute, simulate, summary  # noqa: E402
 from regenblend_fmu import schedule as read_schedule  # noqa: E402
-from regenblend_system.ssp import NS, schema  # noqa: E402
+from regenblend_system.ssp import NS, fmpy_parameter_set, schema  # noqa: E402
 
 FMU_DIR = ROOT / "target" / "fmu"
 SSP = FMU_DIR / "RegenBlendVehicle.ssp"
 VEHICLE_FMU = FMU_DIR / "RegenBlendVehicle.fmu"
 SCHEDULES = ["udds", "ftp", "us06", "nycc", "hwfet"]
+# Each component's parameter set (bound in its ssd:Component, the FMU's own variable names).
+SSVS = {"RegenBlend": "resources/RegenBlend.ssv", "Vehicle": "resources/Vehicle.ssv"}
 STEPS = [1.0, 0.1, 0.01]
 MILE_M = 1609.344
 # Schedules the machine can drive in full (US06 asks beyond P1).
@@ -69,11 +71,11 @@ def converged(schedule):
 
 # ---------------------------------------------------------------- the archive
 
-def test_archive_holds_the_ssds_the_parameter_set_and_both_fmus(ssp):
+def test_archive_holds_the_ssds_the_parameter_sets_and_both_fmus(ssp):
     with zipfile.ZipFile(ssp) as z:
         names = sorted(z.namelist())
         assert names == sorted(["SystemStructure.ssd", *[f"{s}.ssd" for s in SCHEDULES],
-                                "resources/parameters.ssv", "resources/RegenBlend.fmu",
+                                *SSVS.values(), "resources/RegenBlend.fmu",
                                 "resources/RegenBlendVehicle.fmu"])
         assert z.read("resources/RegenBlend.fmu") == (FMU_DIR / "RegenBlend.fmu").read_bytes()
         assert z.read("resources/RegenBlendVehicle.fmu") == VEHICLE_FMU.read_bytes()
@@ -85,7 +87,7 @@ def test_archive_holds_the_ssds_the_parameter_set_and_both_fmus(ssp):
         assert default == z.read("udds.ssd")
 
 
-def test_every_ssd_and_the_parameter_set_validate_against_the_ssp_1_0_schema(ssp):
+def test_every_ssd_and_the_parameter_sets_validate_against_the_ssp_1_0_schema(ssp):
     ssd_schema = schema("SystemStructureDescription.xsd")
     ssv_schema = schema("SystemStructureParameterValues.xsd")
     with zipfile.ZipFile(ssp) as z:
@@ -93,16 +95,24 @@ def test_every_ssd_and_the_parameter_set_validate_against_the_ssp_1_0_schema(ssp
             root = etree.fromstring(z.read(name))
             assert ssd_schema.validate(root), (name, ssd_schema.error_log)
             assert root.get("version") == "1.0"
-        ssv = etree.fromstring(z.read("resources/parameters.ssv"))
-        assert ssv_schema.validate(ssv), ssv_schema.error_log
+        for source in SSVS.values():
+            ssv = etree.fromstring(z.read(source))
+            assert ssv_schema.validate(ssv), (source, ssv_schema.error_log)
+            assert ssv.get("name") == "TableI", source
     # The schema catches what it should: an element out of place.
     bad = etree.fromstring(zipfile.ZipFile(ssp).read("udds.ssd"))
     bad.find("ssd:DefaultExperiment", NS).addprevious(etree.Element(f"{{{NS['ssd']}}}Bogus"))
     assert not ssd_schema.validate(bad)
-    # FMPy's own reader (validating) takes the default SSD and the parameter set.
+    # FMPy's own reader (validating) takes the default SSD, each component's bindings (its
+    # SSV; the Vehicle's inline schedule after it), none at the System level, and each SSV.
     ssd = read_ssd(ssp, validate=True)
     assert {c.name for c in ssd.system.elements} == {"RegenBlend", "Vehicle"}
-    assert len(read_ssv(ssp, resource="resources/parameters.ssv", validate=True).parameters) > 40
+    assert ssd.system.parameterBindings == []
+    for c in ssd.system.elements:
+        sources = [b.source for b in c.parameterBindings]
+        assert sources == ([SSVS[c.name], None] if c.name == "Vehicle" else [SSVS[c.name]])
+    sizes = [len(read_ssv(ssp, resource=s, validate=True).parameters) for s in SSVS.values()]
+    assert sizes[0] > 40 and sizes[1] > 15, sizes
 
 
 def test_connectors_and_parameters_match_the_fmus_inside(ssp):
@@ -356,10 +366,12 @@ def test_fmpy_simulate_ssp_runs_the_default_system_and_latency_steps_compensates
     result = {}
     for latency in (0, 1):
         # Every parameter, enumerations included (ssv:Integer, which FMPy sets with
-        # fmi2SetInteger). FMPy 0.3.32 sets a Boolean to `value != 0.0` of its text
-        # (fmpy/ssp/simulation.py, set_value), true for any text: right for the one Boolean,
-        # Vehicle.driver.anti_windup = true.
-        params = read_ssv(ssp, resource="resources/parameters.ssv")
+        # fmi2SetInteger): simulate_ssp applies no binding of the SSD, so the components'
+        # sets are passed, named "Component.variable". FMPy 0.3.32 sets a Boolean to
+        # `value != 0.0` of its text (fmpy/ssp/simulation.py, set_value), true for any
+        # text: right for the one Boolean, Vehicle.driver.anti_windup = true.
+        params = fmpy_parameter_set(ssp)
+        assert len(params.parameters) == len(read_system(ssp).parameters)
         assert {p.type for p in params.parameters} == {"Real", "Integer", "Boolean"}
         assert [(p.name, p.value) for p in params.parameters if p.type == "Boolean"] == [
             ("Vehicle.driver.anti_windup", "true")]

@@ -90,4 +90,5 @@ def test_the_measured_map_route_packs_its_map(route):
     with zipfile.ZipFile(work / "Measured.fmu") as z:
         assert z.read("resources/machine_map.csv") == (work / "maps" / "lossmap.csv").read_bytes()
     with zipfile.ZipFile(work / "measured" / "RegenBlendVehicle.ssp") as z:
-        assert b'name="Measured hatchback"' in z.read("resources/parameters.ssv")
+        for ssv in ("resources/RegenBlend.ssv", "resources/Vehicle.ssv"):
+            assert b'name="Measured hatchback"' in z.read(ssv), ssv
