@@ -15,6 +15,10 @@ FMI 2.0 and 3.0), each test skipping only where the engine's package cannot be i
   connectors) over the UDDS at 0.1 s, Wh/mile pinned; both engines pass outputs after every
   FMU has stepped (Jacobi), so RegenBlend's torque reaches the vehicle one step late, where
   `regenblend_system`'s master passes it within the step (244.96 Wh/mile).
+- The parameters: both engines apply the components' parameter sets (resources/<component>.ssv,
+  bound in each ssd:Component; Ecos when `init` names the set), so a changed SSV parameter
+  moves each engine's Wh/mile as it moves the master's; neither reads a System-level binding
+  (pinned on a hand-made SSD).
 """
 
 import re
@@ -33,6 +37,7 @@ from test_importers import assert_same_numbers, fmpy_run, real_outputs
 
 sys.path.insert(0, str(ROOT / "python"))
 from regenblend_fmu.units import wh_per_mile  # noqa: E402
+from regenblend_system import RECORD, read_system, simulate, summary  # noqa: E402
 
 FMU_DIR = ROOT / "target" / "fmu"
 REGENBLEND = {"fmi2": FMU_DIR / "RegenBlend.fmu", "fmi3": FMU_DIR / "RegenBlend-fmi3.fmu"}
@@ -327,63 +332,186 @@ def test_ecos_leaves_its_ssp_folder_in_the_temporary_directory(ecos, tmp_path):
 # ---------------------------------------------------------------- both: what of the SSP is read
 
 
-def with_masses(mass):
-    """An SSV edit: every `vehicle.mass` of parameters.ssv set to `mass`."""
+# Each component's parameter set (bound in its ssd:Component, the FMU's own names) and the
+# name both carry (the car's), which Ecos' `init` must name.
+SSVS = ["resources/RegenBlend.ssv", "resources/Vehicle.ssv"]
+PARAMETER_SET = "TableI"
+HEAVY_KG = 2000.0
+
+
+def with_mass(mass):
+    """An SSV edit: its `vehicle.mass` set to `mass` (both components' sets hold it, from
+    the one car value)."""
     def edit(root):
-        for p in root.iterfind(".//ssv:Parameter", E.NS):
-            if p.get("name").endswith(".vehicle.mass"):
-                p.find("ssv:Real", E.NS).set("value", repr(mass))
+        found = [p for p in root.iterfind(".//ssv:Parameter", E.NS)
+                 if p.get("name") == "vehicle.mass"]
+        assert len(found) == 1
+        found[0].find("ssv:Real", E.NS).set("value", repr(mass))
     return edit
 
 
-def with_component_mass(mass):
-    """An SSD edit: the Vehicle component given its own ParameterBinding, a set named
-    `control` binding vehicle.mass to `mass` (the SSP's other level, the control group)."""
+def heavy_ssp(path, mass=HEAVY_KG):
+    """A copy of the SSP whose two parameter sets give the car `mass`."""
+    return E.copy_ssp(archive(SSP), path, edit={n: with_mass(mass) for n in SSVS})
+
+
+def with_system_level_mass(mass):
+    """An SSD edit (a hand-made SSD): the Components' bindings removed, and one binding at
+    the System level, inline, setting `Vehicle.vehicle.mass` (the hierarchical name SSP 1.0
+    gives a System's binding) to `mass` in a set named `system`."""
     def edit(root):
-        vehicle = root.find(".//ssd:Component[@name='Vehicle']", E.NS)
+        for b in list(root.iterfind(".//ssd:Component/ssd:ParameterBindings", E.NS)):
+            b.getparent().remove(b)
         ssd, ssv = "{%s}" % E.NS["ssd"], "{%s}" % E.NS["ssv"]
         bindings = etree.Element(ssd + "ParameterBindings")
         values = etree.SubElement(etree.SubElement(bindings, ssd + "ParameterBinding"),
                                   ssd + "ParameterValues")
-        pset = etree.SubElement(values, ssv + "ParameterSet", version="1.0", name="control")
+        pset = etree.SubElement(values, ssv + "ParameterSet", version="1.0", name="system")
         p = etree.SubElement(etree.SubElement(pset, ssv + "Parameters"), ssv + "Parameter",
-                             name="vehicle.mass")
+                             name=MASS)
         etree.SubElement(p, ssv + "Real", value=repr(mass))
-        vehicle.find("ssd:Connectors", E.NS).addnext(bindings)
+        root.find("ssd:System/ssd:Elements", E.NS).addprevious(bindings)
     return edit
 
 
-def read_mass(engine, ssp):
-    """Vehicle.vehicle.mass as the engine has it after one step (Ecos: with the `control`
-    set applied when the SSD has one)."""
+def read_mass(engine, ssp, parameter_set=PARAMETER_SET):
+    """Vehicle.vehicle.mass as the engine has it after one step (Ecos: with the set
+    `parameter_set` named in `init`)."""
     if engine == "libcosim":
         return E.libcosim_ssp(ssp, STEP_S, STEP_S, [MASS])[MASS]
-    with zipfile.ZipFile(ssp) as z:
-        control = b'name="control"' in z.read("SystemStructure.ssd")
-    return E.ecos_ssp(ssp, STEP_S, STEP_S, [MASS], "control" if control else None)[MASS]
+    return E.ecos_ssp(ssp, STEP_S, STEP_S, [MASS], parameter_set)[MASS]
+
+
+def vehicle_mass_start():
+    return float(next(v.start for v in read_model_description(str(VEHICLE)).modelVariables
+                      if v.name == "vehicle.mass"))
 
 
 @pytest.mark.parametrize("engine", ["libcosim", "ecos"])
-def test_neither_engine_reads_the_system_level_parameter_bindings(engine, request,
-                                                                  enum_free_ssp, tmp_path):
-    """The SSP binds resources/parameters.ssv (and the schedule) at its System level; both
-    engines read ParameterBindings of Components only (libcosim ssp_parser.cpp:153, the
-    System's children read at 131-204; Ecos ssp.cpp:151, parse_system 218-231). A vehicle
-    mass of 2000 kg in the SSV leaves the FMU's start, 1653.8 kg; the control group, the
-    same value bound at the Vehicle component, is applied (libcosim: the component's first
-    set by default, ssp_loader.cpp:109-114; Ecos: when `init` names the set)."""
+def test_both_engines_apply_the_components_parameter_sets(engine, request, tmp_path):
+    """Each Component binds its SSV (resources/<component>.ssv, the FMU's own names): libcosim
+    reads a Component's ParameterBindings (ssp_parser.cpp:153-174, reading no `prefix`) and
+    applies each component's first set (ssp_loader.cpp:109-115; libcosimc cosim.cpp:364
+    hands libcosim that default set); Ecos reads them too (ssp.cpp:116-151) and applies the
+    set `init` names (simulation.cpp:59-62), none without. A vehicle mass of 2000 kg in the
+    SSVs replaces the FMU's start, 1653.8 kg."""
     request.getfixturevalue(engine)
-    start = next(v.start for v in read_model_description(str(VEHICLE)).modelVariables
-                 if v.name == "vehicle.mass")
-    assert float(start) == 1653.8
-    base = enum_free_ssp if engine == "libcosim" else archive(SSP)
-    assert read_mass(engine, base) == 1653.8
-    ssv = E.copy_ssp(base, tmp_path / "ssv.ssp",
-                     edit={"resources/parameters.ssv": with_masses(2000.0)})
-    assert read_mass(engine, ssv) == 1653.8
-    component = E.copy_ssp(base, tmp_path / "component.ssp",
-                           edit={"SystemStructure.ssd": with_component_mass(2000.0)})
-    assert read_mass(engine, component) == 2000.0
+    assert vehicle_mass_start() == 1653.8
+    assert read_mass(engine, archive(SSP)) == 1653.8
+    heavy = heavy_ssp(tmp_path / "heavy.ssp")
+    assert read_mass(engine, heavy) == HEAVY_KG
+    if engine == "ecos":
+        assert read_mass(engine, heavy, None) == 1653.8
+
+
+LIBCOSIM_SETS = """from libcosimpy.CosimExecution import CosimExecution
+from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
+log_output_level(CosimLogLevel.WARNING)
+CosimExecution.from_ssp_file({ssp!r}, step_size=100_000_000)
+"""
+LIBCOSIM_UNSET = re.compile(r"\[warning\] SSP parameter set (\S+): Invalid system structure: "
+                            r"No such variable: (\w+):(\S+)")
+ECOS_SETS = """import ecospy
+with ecospy.EcosSimulation(ssp_path={ssp!r}, step_size=0.1) as sim:
+    sim.init(parameter_set={name!r})
+    sim.terminate()
+"""
+ECOS_UNSET = re.compile(r"\[warning\] No variable named '(\S+)' of type int registered for "
+                        r"instance '(\w+)'")
+
+
+def enumeration_parameters(fmu):
+    return {v.name for v in read_model_description(str(fmu)).modelVariables
+            if v.type == "Enumeration" and v.causality == "parameter"}
+
+
+@pytest.mark.parametrize("engine", ["libcosim", "ecos"])
+def test_each_engine_logs_the_enumerations_of_the_sets_it_cannot_set(engine, request):
+    """Neither engine knows an FMI 2.0 Enumeration (see above), so the sets' enumeration
+    parameters (ssv:Integer) are each a logged warning and the rest is applied: libcosim,
+    ssp_loader.cpp:45-66, for every set of each component, the variant's schedule among them
+    (libcosim builds every set, applies the first); Ecos, model_instance.cpp:25-35, for the
+    set `init` names (the car's, so not the schedule)."""
+    request.getfixturevalue(engine)
+    regenblend = enumeration_parameters(REGENBLEND["fmi2"])
+    vehicle = enumeration_parameters(VEHICLE) - {"schedule"}
+    assert "strategy" in regenblend and len(vehicle) == 2, (regenblend, vehicle)
+    ssp = str(archive(SSP))
+    if engine == "libcosim":
+        status, log = E.run_child(LIBCOSIM_SETS.format(ssp=ssp))
+        unset = set(LIBCOSIM_UNSET.findall(log))
+        assert unset == ({(PARAMETER_SET, "RegenBlend", v) for v in regenblend}
+                         | {(PARAMETER_SET, "Vehicle", v) for v in vehicle}
+                         | {("udds", "Vehicle", "schedule")}), log
+    else:
+        status, log = E.run_child(ECOS_SETS.format(ssp=ssp, name=PARAMETER_SET))
+        unset = set(ECOS_UNSET.findall(log))
+        assert unset == ({(v, "RegenBlend") for v in regenblend}
+                         | {(v, "Vehicle") for v in vehicle}), log
+    assert status == 0, log
+
+
+@pytest.mark.parametrize("engine", ["libcosim", "ecos"])
+def test_neither_engine_reads_a_system_level_parameter_binding(engine, request, tmp_path):
+    """A hand-made SSD binding the mass at the System level (as RegenBlendVehicle.ssp did
+    before its bindings moved onto the Components): both engines read ParameterBindings of
+    Components only (libcosim: the System's children read are its Elements and Connections,
+    ssp_parser.cpp:131-204; Ecos: parse_system, ssp.cpp:218-231), so 2000 kg leaves the FMU's
+    1653.8 kg (Ecos even with the set named in `init`), where the project's master applies
+    it."""
+    request.getfixturevalue(engine)
+    ssp = E.copy_ssp(archive(SSP), tmp_path / "system-level.ssp",
+                     edit={"SystemStructure.ssd": with_system_level_mass(HEAVY_KG)})
+    system = read_system(str(ssp))  # valid against the SSP 1.0 schema
+    assert system.parameters[MASS].value == HEAVY_KG
+    assert "RegenBlend.vehicle.mass" not in system.parameters
+    assert read_mass(engine, ssp, "system") == 1653.8
+
+
+@pytest.fixture(scope="module")
+def master_wh_per_mile(tmp_path_factory):
+    """The project's master over the UDDS at 0.1 s: the SSP as built and with 2000 kg in
+    both SSVs."""
+    heavy = heavy_ssp(tmp_path_factory.mktemp("heavy") / "heavy.ssp")
+    base = summary(simulate(str(archive(SSP)), record=RECORD))["wh_per_mile"]
+    # The master says that each SSV overrides what its FMU carries, naming the file.
+    with pytest.warns(UserWarning) as caught:
+        run = simulate(str(heavy), record=RECORD)
+    said = [str(w.message) for w in caught]
+    for c in ("RegenBlend", "Vehicle"):
+        assert f"{c}: its FMU carries vehicle.mass = 1653.8, the SSP's parameter set " \
+               f"resources/{c}.ssv overrides it with 2000.0" in said, said
+    return {"base": base, "heavy": summary(run)["wh_per_mile"]}
+
+
+@pytest.mark.parametrize("engine", ["libcosim", "ecos"])
+def test_a_changed_ssv_parameter_moves_both_engines_as_it_moves_the_master(
+        engine, request, tmp_path, master_wh_per_mile):
+    """2000 kg instead of 1653.8 kg in both components' SSVs, over the UDDS at 0.1 s (Ecos
+    with the set named in `init`): each engine's Wh/mile moves by the master's relative
+    amount to within 0.5 percentage points (as measured: 242.24 -> 272.14 Wh/mile, +12.34 %,
+    in both engines; 244.96 -> 275.32, +12.39 %, in the master; the engines stay a step
+    late, Jacobi), and the archive as built gives the engines' figures of the closed loop
+    below."""
+    request.getfixturevalue(engine)
+    record = ["RegenBlend.energy.battery", "Vehicle.distance"]
+
+    def run(ssp):
+        if engine == "libcosim":
+            end = E.libcosim_ssp(ssp, STEP_S, UDDS_S, record)
+        else:
+            end = E.ecos_ssp(ssp, STEP_S, UDDS_S, record, PARAMETER_SET)
+        return wh_per_mile(end[record[0]], end[record[1]])
+
+    base, heavy = run(archive(SSP)), run(heavy_ssp(tmp_path / "heavy.ssp"))
+    assert base == pytest.approx(WH_PER_MILE[engine], rel=1e-9), base
+    master = master_wh_per_mile
+    assert round(master["base"], 2) == MASTER_WH_PER_MILE
+    moved, master_moved = heavy / base - 1, master["heavy"] / master["base"] - 1
+    print(f"{engine}: {base:.4f} -> {heavy:.4f} Wh/mile ({100 * moved:+.3f} %); master "
+          f"{master['base']:.4f} -> {master['heavy']:.4f} ({100 * master_moved:+.3f} %)")
+    assert master_moved > 0.05, master
+    assert abs(moved - master_moved) < 0.005, (engine, moved, master_moved)
 
 
 def test_libcosim_opens_only_systemstructure_ssd_of_an_archive(libcosim, enum_free_ssp,
@@ -391,8 +519,9 @@ def test_libcosim_opens_only_systemstructure_ssd_of_an_archive(libcosim, enum_fr
     """ssp_loader.cpp:75-86: an .ssp is extracted and `SystemStructure.ssd` opened (the C++
     loader's set_ssd_file_name is not in libcosimc's API); an archive without it is refused.
     A variant can be opened by the path of its .ssd in an extracted folder, but what makes
-    it the variant, its System-level binding of the schedule, is not applied (see above):
-    us06.ssd drives the UDDS, the FMU's start."""
+    it the variant, the schedule bound inline on the Vehicle after its SSV, is not applied:
+    libcosim applies a component's first set only (ssp_loader.cpp:109-115), so us06.ssd
+    drives the UDDS, the FMU's start."""
     names = E.ssd_names(enum_free_ssp)
     assert "us06.ssd" in names and "SystemStructure.ssd" in names
     without = E.copy_ssp(enum_free_ssp, tmp_path / "without.ssp", drop=["SystemStructure.ssd"])

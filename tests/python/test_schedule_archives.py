@@ -1,8 +1,10 @@
 """RegenBlendVehicle-<schedule>.ssp, one archive per schedule beside the variant archive:
 its SystemStructure.ssd follows that schedule and its vehicle FMU carries the schedule as its
-start value, so an engine that sets no Enumeration and applies no parameter binding
-(libcosim, Ecos) runs that schedule as shipped, and one that does (the project's master,
-OMSimulator) runs exactly the variant of RegenBlendVehicle.ssp."""
+start value, so an engine that sets no Enumeration and applies the components' parameter
+sets but not the Vehicle's inline schedule binding beside its SSV (libcosim applies a
+component's first set, Ecos the set `init` names: the car's) runs that schedule as shipped,
+and one that applies every binding (the project's master, OMSimulator) runs exactly the
+variant of RegenBlendVehicle.ssp."""
 
 import sys
 import zipfile
@@ -60,8 +62,9 @@ def test_libcosim_and_ecos_run_each_schedule_as_shipped(schedule):
         pytest.skip(f"an engine is missing: {e}")
     ssp = archive(schedule)
     rec = ["RegenBlend.energy.battery", "Vehicle.distance"]
+    car = read_system(str(ssp)).parameter_set  # the set Ecos applies when `init` names it
     runs = {"libcosim": E.libcosim_ssp(ssp, 0.1, STOP_S[schedule], rec),
-            "ecos": E.ecos_ssp(ssp, 0.1, STOP_S[schedule], rec)}
+            "ecos": E.ecos_ssp(ssp, 0.1, STOP_S[schedule], rec, car)}
     master = simulate(str(ssp), record=RECORD)
     master_wh = wh_per_mile(master["RegenBlend.energy.battery"][-1], master["Vehicle.distance"][-1])
     for engine, end in runs.items():
