@@ -146,7 +146,7 @@ enum Command {
     },
     /// Pack the closed loop for the car of --params: RegenBlend.fmu, RegenBlend-fmi3.fmu,
     /// RegenBlendVehicle.fmu, RegenBlendVehicle.ssp (and one per schedule), RegenBlendSystem.fmu
-    /// and RegenBlendSystem-fmi3.fmu in --out, every start value and the SSP's parameter set
+    /// and RegenBlendSystem-fmi3.fmu in --out, every start value and the SSP's parameter sets
     /// the car's (the quantities both FMUs read from its one entry).
     System {
         /// The folder of this build's packed archives whose binaries are used (default:
