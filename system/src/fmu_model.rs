@@ -163,8 +163,10 @@ impl FmuModel for System {
         self.time_s()
     }
 
-    /// Co-Simulation only: never called.
-    fn set_time(&mut self, _time: f64) {}
+    /// The host's communication point (the layer sets it before each DoStep).
+    fn set_time(&mut self, time: f64) {
+        self.0.set_time(time);
+    }
 
     fn save_state(&self) -> Vec<u8> {
         self.0.save_state()

@@ -133,7 +133,7 @@ impl fmt::Display for SystemError {
             SystemError::NoOwnSchedule => write!(
                 f,
                 "schedule = own but the FMU has no resources/vehicle/schedules/own.csv: pack \
-                 one with `regenblend system --schedule FILE.csv`"
+                 one with `regenblend --params CAR.toml system --out DIR --schedule FILE.csv`"
             ),
             SystemError::TooManySteps {
                 step_s,
@@ -368,7 +368,10 @@ impl SystemModel {
 
     /// The closed loop over `h`: the fewest equal internal steps ≤ `internal_step_s`.
     fn step_closed(&mut self, h: f64) -> Result<(), SystemError> {
-        let n = (h / self.internal_step_s * (1.0 - 1e-12)).ceil().max(1.0);
+        // A host's step differs from a multiple of the internal step in its last bits
+        // (FMPy: the next point minus the time): within 1e-6 of one internal step it is
+        // taken as that multiple, not cut into one more.
+        let n = (h / self.internal_step_s - 1e-6).ceil().max(1.0);
         if n.is_nan() || n > MAX_INTERNAL_STEPS {
             return Err(SystemError::TooManySteps {
                 step_s: h,
@@ -376,7 +379,13 @@ impl SystemModel {
             });
         }
         let dt = h / n;
-        for _ in 0..n as u64 {
+        let t0 = self.time_s();
+        for i in 0..n as u64 {
+            // Each internal point at t0 + i dt, as a master stepping dt would set it (not
+            // the running sum of the steps, which drifts from it in the last bits).
+            if i > 0 {
+                self.set_time(t0 + i as f64 * dt);
+            }
             self.regenblend
                 .try_step(dt)
                 .map_err(SystemError::RegenBlend)?;
@@ -409,6 +418,13 @@ impl SystemModel {
                 .map_err(SystemError::RegenBlend)?;
         }
         Ok(())
+    }
+
+    /// Sets the time of both parts (a host's communication point, within the layer's
+    /// tolerance of the model's time), nothing else.
+    pub fn set_time(&mut self, time_s: f64) {
+        self.regenblend.totals_mut().time_s = time_s;
+        self.vehicle.set_time(time_s);
     }
 
     /// At a communication point: the vehicle's outputs to RegenBlend, its torques back.

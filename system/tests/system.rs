@@ -38,7 +38,8 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// The two models coupled by hand, Gauss–Seidel at `h` (what the project's master does
-/// through the two FMUs): Wh/mile over `schedule`.
+/// through the two FMUs, whose layer sets each point's time to start + k h): Wh/mile over
+/// `schedule`.
 fn by_hand(schedule: ScheduleChoice, h: f64) -> f64 {
     let params = VehicleFmuParams {
         schedule,
@@ -67,6 +68,11 @@ fn by_hand(schedule: ScheduleChoice, h: f64) -> f64 {
         if k == n {
             break;
         }
+        if k > 0 {
+            let t = start + k as f64 * h;
+            rb.totals_mut().time_s = t;
+            vehicle.set_time(t);
+        }
         rb.try_step(h).unwrap();
         vehicle.step(h).unwrap();
     }
@@ -80,7 +86,9 @@ fn the_closed_loop_is_the_coupling_at_the_internal_step_for_any_do_step() {
         let stop = builtin(s.name()).unwrap().duration_s();
         let mut stepped = system(choice, LoopMode::ClosedLoop, Schedules::library());
         let n = (stop / 0.1).round() as usize;
-        for _ in 0..n {
+        for k in 0..n {
+            // As a host does: each point's time start + k h (the layer's set_time).
+            stepped.set_time(k as f64 * 0.1);
             stepped.step(0.1).unwrap();
         }
         let mut once = system(choice, LoopMode::ClosedLoop, Schedules::library());

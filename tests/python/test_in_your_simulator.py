@@ -113,7 +113,7 @@ def test_omsimulator_runs_the_default_system_at_the_readmes_wh_per_mile(ran):
     t = result["time"]
     assert np.count_nonzero(t == 10.0) == 2, "two rows per communication point"
     wh = wh_per_mile(result["RegenBlend.energy.battery"][-1], result["Vehicle.distance"][-1])
-    assert round(wh, 1) == 245.0, wh
+    assert round(wh, 1) == 246.7, wh
     ours = simulate(str(ROOT / "target" / "fmu" / "RegenBlendVehicle.ssp"), record=RECORD)
     our_wh = wh_per_mile(ours["RegenBlend.energy.battery"][-1], ours["Vehicle.distance"][-1])
     assert abs(wh - our_wh) <= 1e-6 * our_wh

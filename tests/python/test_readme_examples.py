@@ -112,7 +112,7 @@ def test_the_readmes_closed_loop_one_liner_prints_the_udds_figures():
                        timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     wh = float(re.search(r"'wh_per_mile': (?:np\.float64\()?([\d.]+)", r.stdout).group(1))
-    assert round(wh, 1) == 245.0, r.stdout
+    assert round(wh, 1) == 246.7, r.stdout
 
 
 def test_the_readmes_sweep_one_liner_writes_its_rows(tmp_path):

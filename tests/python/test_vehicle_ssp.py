@@ -132,7 +132,7 @@ def test_connectors_and_parameters_match_the_fmus_inside(ssp):
                 assert v.unit == real.get("unit"), c.get("name")
     # The five connections close the loop: speed and demands to RegenBlend, torques back.
     assert sorted(system.connections) == sorted([
-        ("Vehicle", "speed", "RegenBlend", "speed"),
+        ("Vehicle", "coupling.speed", "RegenBlend", "speed"),
         ("Vehicle", "drive_demand", "RegenBlend", "drive_demand"),
         ("Vehicle", "brake_demand", "RegenBlend", "brake_demand"),
         ("RegenBlend", "machine.torque", "Vehicle", "machine.torque"),
@@ -329,10 +329,15 @@ def test_wh_per_mile_at_a_tenth_of_a_second_is_within_1_percent_where_the_study_
             assert abs(closed["wh_per_mile"] / study[s] - 1) < 0.01, (s, closed, study[s])
 
 
-def test_the_coupling_residual_vanishes_at_first_order(runs):
+def test_the_coupling_residual_vanishes_at_every_step(runs):
+    """RegenBlend books each torque at the coupling speed, the mean speed over the step the
+    torque acts on: the wheel work it does not book is zero to rounding where the machine
+    delivers the demand (every schedule but the US06), at every step."""
     for s in SCHEDULES:
+        if s == "us06":
+            continue
         r = [summary(runs[s, h])["residual_wh_per_mile"] for h in STEPS]
-        assert 9.0 < r[0] / r[1] < 11.0 and 9.0 < r[1] / r[2] < 11.0, (s, r)
+        assert all(abs(x) < 1e-9 for x in r), (s, r)
 
 
 def test_us06_energy_agrees_with_the_open_loop_once_the_machine_may_exceed_p1(ssp, runs, study):
@@ -374,12 +379,17 @@ def test_fmpy_simulate_ssp_runs_the_default_system_and_latency_steps_compensates
         assert len(params.parameters) == len(read_system(ssp).parameters)
         assert {p.type for p in params.parameters} == {"Real", "Integer", "Boolean"}
         assert [(p.name, p.value) for p in params.parameters if p.type == "Boolean"] == [
-            ("Vehicle.driver.anti_windup", "true")]
+            ("Vehicle.driver.anti_windup", "true"), ("Vehicle.driver.detect_latency", "true")]
         params.parameters.append(Parameter(name="Vehicle.driver.latency_steps",
                                            type="Integer", value=str(latency)))
+        # FMPy sets every Boolean true (above): detect_latency stays on, so the latency
+        # parameter is only where the detection starts.
         r = simulate_ssp(ssp, stop_time=300.0, step_size=0.1, parameter_set=params)
         result[latency] = float(np.sqrt(np.mean((r["Vehicle.speed_error"] * 3.6) ** 2)))
-    assert result[1] < 0.01 < result[0] < 0.5, result
+    # Detected from the torques, the Jacobi master's step of latency is compensated from
+    # the first launch on whatever latency_steps says (0: that launch goes out a step
+    # early once).
+    assert result[1] < 0.01 and result[0] < 0.05, result
 
 
 def test_the_master_refuses_an_algebraic_loop(ssp):
