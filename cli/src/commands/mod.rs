@@ -250,9 +250,12 @@ pub fn run(cli: Cli) -> Result<(), Box<dyn std::error::Error>> {
             from,
             schedule,
             out,
-        } => {
-            system::system(cli.params.as_deref(), from.as_deref(), schedule.as_deref(), &out)?
-        }
+        } => system::system(
+            cli.params.as_deref(),
+            from.as_deref(),
+            schedule.as_deref(),
+            &out,
+        )?,
     }
     Ok(())
 }

@@ -118,7 +118,10 @@ pub fn system(
             .into_iter()
             .filter(|(n, _)| n.starts_with("binaries/"))
             .collect();
-        write_bytes(&out.join(file), &archive::pack(&replace_files(entries, written, &[]))?)?;
+        write_bytes(
+            &out.join(file),
+            &archive::pack(&replace_files(entries, written, &[]))?,
+        )?;
     }
     eprintln!(
         "wrote {}/RegenBlend.fmu, RegenBlend-fmi3.fmu, RegenBlendVehicle.fmu, \
