@@ -49,7 +49,7 @@ UDDS_S = 1369.0  # SystemStructure.ssd's DefaultExperiment stopTime
 # The outputs the vehicle and the energy figure use (every Real output is compared).
 OUTPUTS = ["machine.torque", "friction.torque_at_wheels", "battery.current", "energy.battery"]
 # Wh/mile of the closed loop over the UDDS at 0.1 s, as measured (see the module doc).
-WH_PER_MILE = {"libcosim": 246.75377942964693, "ecos": 246.7538067817183}
+WH_PER_MILE = {"libcosim": 246.75375207671968, "ecos": 246.7537520771868}
 MASTER_WH_PER_MILE = 246.74
 MASS = "Vehicle.vehicle.mass"
 
@@ -556,8 +556,9 @@ def test_ecos_opens_only_systemstructure_ssd(ecos, tmp_path):
 @pytest.mark.parametrize("engine", ["libcosim", "ecos"])
 def test_the_closed_loop_wh_per_mile_in_each_engine(engine, request, enum_free_ssp):
     """The SSP over the UDDS at 0.1 s (libcosim: the Enumeration-free copy, the same
-    system): Wh/mile as measured today, 246.75 in both (they differ by 1e-7 relative: Ecos'
-    time is the sum of its steps, libcosim's whole nanoseconds), within 0.01 % of
+    system): Wh/mile as measured today, 246.75 in both (2e-12 apart: Ecos' time is the sum of
+    its steps, libcosim's whole nanoseconds, and the driver takes a time within 1e-9 s of a
+    schedule sample as the sample), within 0.01 % of
     `regenblend_system`'s 246.74, whose master passes RegenBlend's torque within the step:
     the vehicle detects the Jacobi engines' step of latency from the torques it receives
     and sends the speed predicted over the step the torque acts on (docs/closed-loop.md)."""

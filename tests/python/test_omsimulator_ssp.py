@@ -44,11 +44,6 @@ SSPS = {"development": ROOT / "target" / "fmu" / "RegenBlendVehicle.ssp",
         "dist": ROOT / "target" / "dist" / "RegenBlendVehicle.ssp"}
 SCHEDULES = ["udds", "ftp", "us06", "nycc", "hwfet"]
 TOLERANCE = 1e-6
-# Wh/mile on the NYCC, whose stop-and-go leaves rest and stops 70 times: the runs part where
-# OMSimulator's car leaves rest one step away from ours (t = 84.1 s, its speed 2.9e-8 m/s
-# where ours is still 0; the torques differ by 1e-8 N.m before), 2.7e-6 relative at the end
-# (measured under the physical defaults; under the paper's preset it was within 1e-6).
-TOLERANCE_STOP_AND_GO = 1e-5
 # Accepted on the US06 only: RegenBlend's range warning, the demand beyond P1 (see above).
 BEYOND_P1 = [(r"^warning: \[fmi2Warning\] RegenBlend/logStatusWarning: fmi2\w+: drive_demand = "
               r".* beyond the machine's limit P1", "US06 asks for more than P1: the model says so"),
@@ -113,9 +108,11 @@ def assert_equal_to_master(columns, ssp, ssd, what):
     our_speed, our_wh = figures({n: ours[n] for n in ours.dtype.names})
     assert len(speed) == len(our_speed), (what, len(speed), len(our_speed))
     assert np.max(np.abs(speed - our_speed)) <= TOLERANCE * np.max(np.abs(our_speed)), what
-    nycc = read_system(str(ssp), ssd).stop_time == 598.0
-    tolerance = TOLERANCE_STOP_AND_GO if nycc else TOLERANCE
-    assert abs(wh - our_wh) <= tolerance * abs(our_wh), (what, wh, our_wh)
+    # Every schedule to 1e-6, the NYCC's 70 launches from rest included: the driver takes a
+    # time within 1e-9 s of a schedule sample as the sample, so OMSimulator's clock (the
+    # sum of its steps) and the master's (start + k h) decide each launch alike (before,
+    # one NYCC launch went a step apart: 2.7e-6).
+    assert abs(wh - our_wh) <= TOLERANCE * abs(our_wh), (what, wh, our_wh)
     return wh
 
 

@@ -104,5 +104,5 @@ def test_omsimulator_runs_each_archive_as_the_master(schedule, tmp_path):
     status, log, columns = omsimulator_run(ssp, "SystemStructure.ssd", tmp_path)
     assert I.omsimulator_problems(status, log) == [], log[-3000:]
     # The master's as the variant of RegenBlendVehicle.ssp is (test_omsimulator_ssp.py: 1e-6,
-    # on the NYCC's stop and go TOLERANCE_STOP_AND_GO).
+    # the NYCC's stop and go included).
     assert_equal_to_master(columns, ssp, "SystemStructure.ssd", f"{schedule} archive")

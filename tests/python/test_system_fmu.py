@@ -47,12 +47,7 @@ CLOSED, OPEN = 1, 2
 STEP_S = 0.1
 TOLERANCE = 1e-9
 # FMPy's closed-loop UDDS at the start values (one DoStep), as measured: the master's figure.
-UDDS_WH_PER_MILE = 246.7414670858608
-# A tool's clock (fmuCheck and OMSimulator: the sum of its steps; libcosim: whole
-# nanoseconds) differs from start + k h in the last bits, and the driver's wait at rest is
-# decided at the schedule's samples: a launch from rest on the other side of a sample moves
-# the UDDS by 1.1e-7 relative (as measured). Known, not yet fixed: docs/system-fmu.md.
-TOOL_TOLERANCE = 1e-6
+UDDS_WH_PER_MILE = 246.74143972968668
 OUTPUTS = ["consumption", "energy.battery", "distance", "reference_distance", "battery.soc"]
 MASTER_RECORD = ["RegenBlend.energy.battery", "Vehicle.distance"]
 
@@ -281,7 +276,7 @@ def test_every_tool_runs_the_closed_loop_cleanly_with_fmpys_figure(tool, standar
     problems, t, consumption, log = tool_run(tool, standard, fmu, stop, tmp_path)
     assert problems == [], log[-3000:]
     assert t == pytest.approx(stop, abs=1e-6), f"{tool} stopped at {t} s"
-    assert consumption == pytest.approx(fmpy, rel=TOOL_TOLERANCE), (tool, consumption, fmpy)
+    assert consumption == pytest.approx(fmpy, rel=TOLERANCE), (tool, consumption, fmpy)
 
 
 # ---------------------------------------------------------------- the user's own schedule

@@ -7,6 +7,11 @@
 
 use regenblend::schedule::Schedule;
 
+/// How close to a sample a time is taken as the sample by [`Reference::at_rest`], s: far
+/// above the rounding of any host's clock over a schedule (1e-12 s at 2000 s), far below
+/// any step a host takes.
+pub const SAMPLE_SNAP_S: f64 = 1e-9;
+
 /// A schedule as a piecewise-linear speed trace.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Reference {
@@ -89,8 +94,25 @@ impl Reference {
         }
     }
 
-    /// Whether the reference is at rest over the whole of [t0, t1].
+    /// `t`, or the sample within [`SAMPLE_SNAP_S`] of it: a host's clock (the sum of its
+    /// steps, whole nanoseconds, start + k h) lands a few ulps on either side of a sample,
+    /// and a decision taken at the sample must not depend on which side (whether the
+    /// reference is at rest; whether the mean speed over a step ending at a stop is zero,
+    /// where eq (10)'s rolling force jumps).
+    pub fn snapped(&self, t: f64) -> f64 {
+        let after = self.time_s.partition_point(|&s| s < t);
+        [after.checked_sub(1), Some(after)]
+            .into_iter()
+            .flatten()
+            .filter_map(|k| self.time_s.get(k).copied())
+            .find(|&s| (s - t).abs() <= SAMPLE_SNAP_S)
+            .unwrap_or(t)
+    }
+
+    /// Whether the reference is at rest over the whole of [t0, t1] (each end within
+    /// [`SAMPLE_SNAP_S`] of a sample taken at the sample).
     pub fn at_rest(&self, t0: f64, t1: f64) -> bool {
+        let (t0, t1) = (self.snapped(t0), self.snapped(t1));
         if self.speed(t0) != 0.0 || self.speed(t1) != 0.0 {
             return false;
         }
@@ -141,6 +163,13 @@ mod tests {
         let bump = Reference::new(&parse("time_s,speed_m_s\n0,0\n1,1\n2,0\n", "b").unwrap());
         assert!(!bump.at_rest(0.0, 2.0));
         assert!(bump.at_rest(2.0, 2.0));
+        // A reference leaving rest at 20 s: an interval ending a few ulps either side of
+        // that sample (a host's clock) is at rest, as one ending at the sample is.
+        let wait = Reference::new(&parse("time_s,speed_m_s\n0,0\n20,0\n21,1\n", "w").unwrap());
+        for end in [20.0, 20.0 + 4e-15, 20.0 - 4e-15, 20.0 + 0.9e-9] {
+            assert!(wait.at_rest(19.9, end), "{end}");
+        }
+        assert!(!wait.at_rest(19.9, 20.0 + 2e-9));
     }
 
     #[test]

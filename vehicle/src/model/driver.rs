@@ -45,12 +45,15 @@ impl VehicleModel {
         self.integrate_speed(v, s.sent_n[0], h).1 / h
     }
 
-    /// The interval [a, b] the demand sent now will act on.
+    /// The interval [a, b] the demand sent now will act on, each end within
+    /// `reference::SAMPLE_SNAP_S` of a schedule sample taken at the sample (so the mean
+    /// speed over a step that ends where the schedule stops is zero on any host's clock).
     fn target_interval(&self) -> (f64, f64) {
         let h = self.state.last_step_s;
         let lead = f64::from(self.state.latency_steps) * h;
         let a = self.state.time_s + lead;
-        (a, a + h)
+        let r = self.reference();
+        (r.snapped(a), r.snapped(a + h))
     }
 
     /// At rest on a reference at rest from now until the end of the target interval.
