@@ -1,4 +1,4 @@
-"""python -m regenblend_sweep: a sweep of RegenBlend.fmu on Dask (see the package doc)."""
+"""python -m regenblend_sweep: a sweep of RegenBlendSystem.fmu on Dask (see the package doc)."""
 
 import argparse
 import os
@@ -8,7 +8,7 @@ import sys
 
 from .plot import plot
 from .shipping import ClusterError
-from .sweep import DEFAULT_GRID, SCHEDULES, fmu_strategies, parameter_sets, run_sweep
+from .sweep import DEFAULT_FMU, DEFAULT_GRID, SCHEDULES, fmu_strategies, parameter_sets, run_sweep
 
 
 def grid_arg(text):
@@ -20,12 +20,13 @@ def grid_arg(text):
 
 def main(argv=None):
     p = argparse.ArgumentParser(prog="python -m regenblend_sweep", description=__doc__)
-    p.add_argument("--fmu", default="target/fmu/RegenBlend.fmu")
+    p.add_argument("--fmu", default=DEFAULT_FMU,
+                   help="the system FMU whose open loop each run is (RegenBlendSystem.fmu)")
     p.add_argument("--params", metavar="CAR.toml",
-                   help="a car file: the FMU is packed for that car (`regenblend --params CAR "
-                        "fmu`) and the demand is the car's; --fmu is then the template")
+                   help="a car file: the system FMU is packed for that car (`regenblend "
+                        "--params CAR system`, the templates beside --fmu)")
     p.add_argument("--cli", default="target/release/regenblend",
-                   help="the regenblend CLI (computes each schedule's wheel demand)")
+                   help="the regenblend CLI (reads the schedules' lengths, packs a car)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="a running Dask scheduler (default: a LocalCluster on this machine)")
     p.add_argument("--workers", type=int,
@@ -46,12 +47,13 @@ def main(argv=None):
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     if args.params:
-        car_fmu = out / "sweep_car.fmu"
-        r = subprocess.run([args.cli, "--params", args.params, "fmu", "--from", args.fmu,
-                            "--out", str(car_fmu)], capture_output=True, text=True)
+        car_dir = out / "sweep_car"
+        r = subprocess.run([args.cli, "--params", args.params, "system", "--from",
+                            str(pathlib.Path(args.fmu).parent), "--out", str(car_dir)],
+                           capture_output=True, text=True)
         if r.returncode != 0:
             p.error(r.stderr.strip())
-        args.fmu = str(car_fmu)
+        args.fmu = str(car_dir / "RegenBlendSystem.fmu")
     grid = dict(args.grid) if args.grid else DEFAULT_GRID
     schedules = args.schedules.split(",")
     try:
@@ -67,13 +69,13 @@ def main(argv=None):
         cluster, client = None, Client(args.scheduler)
     else:
         n = args.workers or len(os.sched_getaffinity(0))
-        # Processes, one thread each: the per-step loop runs in Python and holds the GIL.
+        # Processes, one thread each: a run is a few FMU calls, but setting up and reading
+        # a run holds the GIL.
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None)
         client = Client(cluster)
     try:
         result = run_sweep(client, args.fmu, sets, schedules, strategies, cli=args.cli,
-                           car=args.params,
                            progress=not args.no_progress)
     except ClusterError as e:
         p.exit(1, f"{p.prog}: {e}\n")

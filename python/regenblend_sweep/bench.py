@@ -4,8 +4,9 @@
 
 Both on this machine: the Rust sweep with as many threads as the LocalCluster has worker
 processes. Runs/s counts (parameter set, schedule, strategy) runs; the Dask figure is from
-submitting the tasks to the last row gathered (the cluster, its FMU instances and the
-demand are set up before, once, as a long sweep amortizes them), reps interleaved, medians.
+submitting the tasks to the last row gathered (the cluster and its FMU instances are set up
+before, once, as a long sweep amortizes them), reps interleaved, medians. Each Dask run is
+RegenBlendSystem.fmu's open loop, one fmi2DoStep over the schedule.
 """
 
 import argparse
@@ -16,9 +17,7 @@ import subprocess
 import tempfile
 import time
 
-from regenblend_fmu import demand
-
-from .sweep import SCHEDULES, parameter_sets, run_sweep
+from .sweep import DEFAULT_FMU, parameter_sets, run_sweep
 
 GEARS = [6.0 + 0.5 * i for i in range(11)]
 RESISTANCES = [0.0124, 0.0247, 0.05, 0.1]
@@ -27,7 +26,7 @@ RESISTANCES = [0.0124, 0.0247, 0.05, 0.1]
 def main():
     p = argparse.ArgumentParser(description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--fmu", default="target/fmu/RegenBlend.fmu")
+    p.add_argument("--fmu", default=DEFAULT_FMU)
     p.add_argument("--cli", default="target/release/regenblend")
     p.add_argument("--reps", type=int, default=3)
     p.add_argument("--workers", type=int, default=len(os.sched_getaffinity(0)))
@@ -41,8 +40,7 @@ def main():
                            dashboard_address=None)
     client = Client(cluster)
     startup = time.perf_counter() - t0
-    demands = {s: demand(args.cli, s) for s in SCHEDULES}
-    run_sweep(client, args.fmu, sets[:args.workers], demands=demands, progress=False)  # warm
+    run_sweep(client, args.fmu, sets[:args.workers], cli=args.cli, progress=False)  # warm
     rust, dask = [], []
     with tempfile.TemporaryDirectory() as out:
         for _ in range(args.reps):
@@ -51,7 +49,7 @@ def main():
                                 "--threads", str(args.workers), "--out", out],
                                check=True, capture_output=True, text=True)
             rust.append(float(re.search(r"([\d.]+) study runs/s", r.stdout).group(1)))
-            dask.append(run_sweep(client, args.fmu, sets, demands=demands,
+            dask.append(run_sweep(client, args.fmu, sets, cli=args.cli,
                                   progress=False).runs_per_second)
     client.close()
     cluster.close()
@@ -61,7 +59,8 @@ def main():
           f"{args.workers} workers/threads, {args.reps} reps, medians; LocalCluster start "
           f"{startup:.1f} s (once)")
     print(f"regenblend sweep (Rust, std threads): {r:.0f} runs/s")
-    print(f"Dask sweep through the FMU (FMPy, fmi2Reset): {d:.0f} runs/s ({d / r:.3f} x Rust)")
+    print(f"Dask sweep through RegenBlendSystem.fmu (open loop, one fmi2DoStep a run, "
+          f"fmi2Reset): {d:.0f} runs/s ({d / r:.3f} x Rust)")
 
 
 if __name__ == "__main__":

@@ -3,7 +3,7 @@ need this repository: the workers need FMPy, numpy and `distributed`, the schedu
 `distributed` (docs/sweeps.md).
 
 - The workers get the packages regenblend_fmu and regenblend_sweep as a zip of their
-  sources inside a worker plugin (`WorkerCode`), with RegenBlend.fmu's bytes. Each worker,
+  sources inside a worker plugin (`WorkerCode`), with RegenBlendSystem.fmu's bytes. Each worker,
   including one that joins later (a restarted one), unpacks them into its local directory
   and imports them as ordinary modules; the scheduler keeps the plugin as bytes and never
   opens it. The plugin is pickled by value (cloudpickle): the workers need no module of
@@ -62,7 +62,7 @@ def missing_modules():
 
 
 class WorkerCode(WorkerPlugin):
-    """The shipped packages and RegenBlend.fmu on a worker: `pool` is the worker's
+    """The shipped packages and RegenBlendSystem.fmu on a worker: `pool` is the worker's
     regenblend_sweep.runner.FmuPool once `setup` has run; `error` says why it has not.
     Idempotent: registering it again (same code, same FMU) leaves the workers' pools be."""
 
@@ -78,7 +78,7 @@ class WorkerCode(WorkerPlugin):
     def setup(self, worker):
         missing = missing_modules()
         if missing:
-            self.error = (f"worker {worker.address} cannot run RegenBlend.fmu: missing "
+            self.error = (f"worker {worker.address} cannot run RegenBlendSystem.fmu: missing "
                           f"{', '.join(missing)}; every worker needs {', '.join(NEEDS)} and "
                           "distributed installed (docs/sweeps.md)")
             raise RuntimeError(self.error)

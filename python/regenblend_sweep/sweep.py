@@ -1,4 +1,5 @@
-"""Client side: the grid, the demand, the Dask tasks, progress and the gathered table."""
+"""Client side: the grid, the schedules' lengths, the Dask tasks, progress and the gathered
+table."""
 
 import itertools
 import os
@@ -9,27 +10,21 @@ from dataclasses import dataclass
 import numpy as np
 from fmpy import read_model_description
 
-from regenblend_fmu import SCHEDULES, demand, strategy_labels
+from regenblend_fmu import SCHEDULES, schedule, strategy_labels
 
 from . import shipping
 # The grid of `regenblend sweep`'s defaults: FMU variable name -> values.
 DEFAULT_GRID = {"vehicle.gear_ratio": [6.0, 7.0, 8.125, 9.0, 10.0, 11.0],
                 "battery.internal_resistance": [0.0124, 0.0247, 0.05, 0.1]}
-# Parameters of the wheel demand (eq 10), which is computed once per schedule at the FMU's
-# defaults: a grid over them would drive the FMU with the wrong demand.
-DEMAND_PARAMETERS = {"vehicle.mass", "vehicle.mass_factor", "vehicle.frontal_area",
-                     "vehicle.drag_coefficient", "vehicle.rolling_resistance_coefficient",
-                     "options.air_density", "options.gravity"}
+# The FMU a sweep runs: the loop in one FMU, whose open loop is the study's (eq 10's demand
+# from its own parameters, so a grid may hold the vehicle's too).
+DEFAULT_FMU = "target/fmu/RegenBlendSystem.fmu"
 
 
 def parameter_sets(grid, fmu_path=None):
     """The Cartesian product of the grid, first variable slowest: a list of dicts. With
     `fmu_path`, every name must be a Real parameter of that FMU (checked here, on the
     client, rather than failing on a worker)."""
-    bad = DEMAND_PARAMETERS.intersection(grid)
-    if bad:
-        raise ValueError(f"{', '.join(sorted(bad))}: enters the wheel demand (eq 10), which "
-                         "this runner computes once per schedule; sweep it with separate runs")
     if fmu_path is not None:
         md = read_model_description(str(fmu_path))
         real = {v.name for v in md.modelVariables
@@ -66,29 +61,33 @@ class Sweep:
         return self.runs / self.seconds
 
 
+def durations(cli, schedules):
+    """Each schedule's length, s, from the library's reader (the CLI's)."""
+    return {s: float(schedule(cli, s)[0][-1]) for s in schedules}
+
+
 def run_sweep(client, fmu_path, sets, schedules=SCHEDULES, strategies=None,
-              demands=None, cli="target/release/regenblend", progress=True, on_result=None,
-              car=None):
-    """Runs every parameter set of `sets` (dicts of FMU variable -> value) on `client`'s
-    workers, one task per set, for `strategies` ((label, item) pairs; all of the FMU's by
-    default). `on_result(done, total)` is called as each set arrives (the tests kill a
-    worker from it). Returns a Sweep whose table has exactly one row per (set, schedule,
-    strategy), in that order, whatever the workers did. Raises shipping.ClusterError when
-    a worker cannot run the FMU."""
+              cli="target/release/regenblend", progress=True, on_result=None):
+    """Runs every parameter set of `sets` (dicts of FMU variable -> value) through the
+    system FMU at `fmu_path` (RegenBlendSystem.fmu, a car's from `regenblend system`) on
+    `client`'s workers, one task per set, each run its open loop in one fmi2DoStep, for
+    `strategies` ((label, item) pairs; all of the FMU's by default). `on_result(done,
+    total)` is called as each set arrives (the tests kill a worker from it). Returns a
+    Sweep whose table has exactly one row per (set, schedule, strategy), in that order,
+    whatever the workers did. Raises shipping.ClusterError when a worker cannot run the
+    FMU."""
     import pandas as pd
     from distributed import as_completed
 
     if strategies is None:
         strategies = fmu_strategies(fmu_path)
-    if demands is None:
-        demands = {s: demand(cli, s, car) for s in schedules}
+    lengths = durations(cli, schedules)
     plugin = shipping.WorkerCode(pathlib.Path(fmu_path).read_bytes())
     shipping.register(client, plugin)
     task = shipping.Remote(plugin, "run_parameter_set")
-    demand_future = client.scatter({s: demands[s] for s in schedules}, broadcast=True)
     token = os.urandom(4).hex()  # keys unique to this sweep
     t0 = time.perf_counter()
-    futures = [client.submit(task, i, p, list(schedules), list(strategies), demand_future,
+    futures = [client.submit(task, i, p, list(schedules), list(strategies), lengths,
                              key=f"regenblend-set-{token}-{i}", pure=False)
                for i, p in enumerate(sets)]
     bar = None

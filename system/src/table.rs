@@ -20,9 +20,12 @@ pub static TYPES: [&EnumType; 4] = [&SCHEDULE, &LOOP_MODE, &STRATEGY, &GEAR_LOSS
 pub const WH_PER_MILE_IN_J_PER_M: f64 = 3600.0 / regenblend::params::MILE;
 
 /// Every unit a Real of the table uses.
-pub static UNITS: [Unit; 11] = [
+pub static UNITS: [Unit; 14] = [
     Unit::new("1", 0, 0, 0, 0, 0),
     Unit::new("A", 0, 0, 0, 1, 0),
+    Unit::new("C", 0, 0, 1, 1, 0),
+    Unit::new("Ohm", 1, 2, -3, -2, 0),
+    Unit::new("V", 1, 2, -3, -1, 0),
     Unit::new("J", 1, 2, -2, 0, 0),
     Unit::new("N", 1, 1, -2, 0, 0),
     Unit::new("N.m", 1, 2, -2, 0, 0),
@@ -40,6 +43,10 @@ pub const PARAMETERS: &[&str] = &[
     "mode",
     "internal_step",
     "strategy",
+    "battery.open_circuit_voltage",
+    "battery.internal_resistance",
+    "battery.charge_capacity",
+    "battery.initial_soc",
     "vehicle.mass",
     "vehicle.mass_factor",
     "vehicle.wheel_radius",
@@ -88,6 +95,19 @@ macro_rules! shared_row {
     };
 }
 
+/// A Real parameter of RegenBlend's at its `params.ev.<path>`, with RegenBlend's value
+/// reference, name, unit and description (a table test checks they are its row's).
+macro_rules! regenblend_parameter {
+    ($vr:expr, $name:expr, $unit:expr, $($field:ident).+, $desc:expr) => {
+        fmi_layer::real_parameter!(
+            System; $vr, $name, $unit,
+            model_description::derive::range(regenblend::bound_at!(regenblend::cosim::CoSimParams; ev.$($field).+)),
+            concat!("regenblend.ev.", stringify!($($field).+)), $desc,
+            regenblend.params.ev.$($field).+
+        )
+    };
+}
+
 /// The whole interface, in ModelVariables order.
 #[rustfmt::skip]
 pub static VARIABLES: &[Variable<System>] = &[
@@ -114,6 +134,10 @@ pub static VARIABLES: &[Variable<System>] = &[
     fmi_layer::enum_parameter!(System; 1001, "mode", fmi_layer::Variability::Fixed, LOOP_MODE, "mode", "closed_loop: the driver follows the schedule; open_loop: the speed is the schedule's (regenblend study)", regenblend::items::Items::value, <_ as regenblend::items::Items>::ALL, mode),
     fmi_layer::real_parameter!(System; 1002, "internal_step", "s", fmi_layer::Range::Positive, "internal_step_s", "Longest internal communication step of the closed loop: a DoStep of any length is cut into the fewest equal steps no longer (0.1 s: the SSP's step, within 0.1 % of 0.01 s on every schedule)", internal_step_s),
     fmi_layer::enum_parameter!(System; 1040, "strategy", fmi_layer::Variability::Fixed, STRATEGY, "regenblend.strategy", "Brake blending strategy", regenblend::items::Items::value, <_ as regenblend::items::Items>::ALL, regenblend.params.strategy),
+    regenblend_parameter!(1010, "battery.open_circuit_voltage", "V", battery.open_circuit_voltage_v, "V_bat, open-circuit voltage (eq 5, Table I)"),
+    regenblend_parameter!(1011, "battery.internal_resistance", "Ohm", battery.internal_resistance_ohm, "R_bat, internal resistance (eqs 5, 6, Table I)"),
+    regenblend_parameter!(1013, "battery.charge_capacity", "C", battery.charge_capacity_c, "Charge capacity Q (Table I: 67.5 Ah)"),
+    regenblend_parameter!(1014, "battery.initial_soc", "1", battery.initial_soc, "Initial state of charge (Table I: 90 %)"),
     shared!(vehicle.mass_kg),
     shared!(vehicle.mass_factor),
     shared!(vehicle.wheel_radius_m),

@@ -233,6 +233,16 @@ fn the_table_is_complete_and_its_setters_write_where_getters_read() {
         (v.set.unwrap())(&mut m, value);
         assert_eq!((v.get)(&m), value, "{}", v.name);
     }
+    // Every parameter RegenBlend has too is its row: value reference, name, type and, but
+    // for what RegenBlend adds about eq (10) running outside its FMU, description.
+    for v in VARIABLES.iter().filter(|v| v.causality == Causality::Parameter) {
+        let Some(rb) = model_description::variable_by_name(v.name) else {
+            continue;
+        };
+        assert_eq!((rb.vr, rb.ty.unit()), (v.vr, v.ty.unit()), "{}", v.name);
+        assert_eq!(format!("{:?}", rb.ty), format!("{:?}", v.ty), "{}", v.name);
+        assert!(rb.description.starts_with(v.description), "{}", v.name);
+    }
     // One value, both parts: the vehicle takes RegenBlend's mass when prepared.
     let mut m = System(system(
         SystemSchedule::Udds,

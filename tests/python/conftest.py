@@ -23,6 +23,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 # (docs/platforms.md).
 FMU = pathlib.Path(os.environ.get("REGENBLEND_FMU", ROOT / "target" / "fmu" / "RegenBlend.fmu"))
 FMU3 = ROOT / "target" / "fmu" / "RegenBlend-fmi3.fmu"
+# The loop in one FMU: what the Dask sweep runs.
+SYSTEM_FMU = ROOT / "target" / "fmu" / "RegenBlendSystem.fmu"
 CLI = ROOT / "target" / "release" / "regenblend"
 
 

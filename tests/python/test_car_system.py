@@ -156,11 +156,11 @@ def test_the_python_master_and_sweep_read_the_car_file(system, tmp_path):
     by_file = summary(simulate(car=system / "car.toml", cli=CLI, record=RECORD))
     packed = summary(simulate(str(system / "out" / "RegenBlendVehicle.ssp"), record=RECORD))
     assert by_file == packed
-    # The Dask sweep packs the car's FMU and takes the car's demand: its row at the car's
-    # own gear is the car's study.
+    # The Dask sweep packs the car's system FMU: its row at the car's own gear is the car's
+    # study.
     r = subprocess.run([sys.executable, "-m", "regenblend_sweep", "--params",
                         str(system / "car.toml"), "--cli", str(CLI), "--fmu",
-                        str(ROOT / "target" / "fmu" / "RegenBlend.fmu"), "--grid",
+                        str(ROOT / "target" / "fmu" / "RegenBlendSystem.fmu"), "--grid",
                         "vehicle.gear_ratio=9.1", "--schedules", "udds", "--strategies",
                         "optimal", "--workers", "1", "--out", str(tmp_path), "--no-progress"],
                        capture_output=True, text=True, cwd=ROOT,

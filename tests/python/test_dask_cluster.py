@@ -18,12 +18,10 @@ import pandas as pd
 import pytest
 
 import cluster_env
-from conftest import CLI, FMU, ROOT
+from conftest import ROOT
 from test_dask_sweep import assert_matches, kill_a_worker_mid_sweep, rust_sweep
 
 sys.path.insert(0, str(ROOT / "python"))
-from regenblend_fmu import demand  # noqa: E402
-from regenblend_sweep import SCHEDULES  # noqa: E402
 
 PORT = "8786"  # the page's, replaced by a free one
 
@@ -157,8 +155,7 @@ def test_the_readme_client_command_gives_the_rows_of_regenblend_sweep(cluster, t
 def test_a_worker_killed_mid_sweep_loses_and_duplicates_no_row(cluster, tmp_path):
     client = cluster.client(2)
     try:
-        demands = {s: demand(CLI, s) for s in SCHEDULES}
-        victim = kill_a_worker_mid_sweep(client, demands, tmp_path, [6.0, 8.0, 10.0])
+        victim = kill_a_worker_mid_sweep(client, tmp_path, [6.0, 8.0, 10.0])
         # Its nanny restarted the killed worker: a new process, set up by the plugin.
         client.wait_for_workers(2, timeout=120)
         assert victim not in client.run(os.getpid).values()
@@ -189,7 +186,7 @@ def test_a_worker_without_fmpy_stops_the_sweep_with_one_line_naming_it(envs, tmp
         last = r.stderr.strip().splitlines()[-1]
         assert re.fullmatch(
             r"python -m regenblend_sweep: worker tcp://127\.0\.0\.1:\d+ cannot run "
-            r"RegenBlend\.fmu: missing fmpy \(No module named 'fmpy'\); every worker needs "
+            r"RegenBlendSystem\.fmu: missing fmpy \(No module named 'fmpy'\); every worker needs "
             r"fmpy, numpy and distributed installed \(docs/sweeps\.md\)", last), last
         assert not (tmp_path / "dask_sweep.csv").exists()
     finally:

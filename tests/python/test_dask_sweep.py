@@ -1,6 +1,7 @@
-"""The Dask sweep runner (python/regenblend_sweep) on a 2-worker LocalCluster: the same
-numbers as `regenblend sweep` for the same sets (1e-9 relative), and a worker killed in
-the middle of a sweep loses and duplicates no row."""
+"""The Dask sweep runner (python/regenblend_sweep, each run RegenBlendSystem.fmu's open loop
+in one fmi2DoStep) on a 2-worker LocalCluster: the same numbers as `regenblend sweep` for
+the same sets (1e-9 relative), and a worker killed in the middle of a sweep loses and
+duplicates no row."""
 
 import os
 import signal
@@ -10,10 +11,9 @@ import sys
 import pandas as pd
 import pytest
 
-from conftest import CLI, FMU, ROOT
+from conftest import CLI, ROOT, SYSTEM_FMU as FMU
 
 sys.path.insert(0, str(ROOT / "python"))
-from regenblend_fmu import demand as demand_of  # noqa: E402
 from regenblend_sweep import SCHEDULES, fmu_strategies, parameter_sets, run_sweep  # noqa: E402
 
 STRATEGIES = fmu_strategies(FMU)
@@ -35,11 +35,6 @@ def client():
     yield c
     c.close()
     cluster.close()
-
-
-@pytest.fixture(scope="module")
-def demands():
-    return {s: demand_of(CLI, s) for s in SCHEDULES}
 
 
 def rust_sweep(tmp_path, gears, resistances):
@@ -66,16 +61,16 @@ def assert_matches(table, rust):
         assert bad.empty, (c, bad[keys + [f"{c}_rust", f"{c}_dask"]])
 
 
-def test_two_workers_give_the_numbers_of_regenblend_sweep(client, demands, tmp_path):
+def test_two_workers_give_the_numbers_of_regenblend_sweep(client, tmp_path):
     sets = grid(GEARS, RESISTANCES)
-    result = run_sweep(client, FMU, sets, demands=demands, progress=False)
+    result = run_sweep(client, FMU, sets, cli=CLI, progress=False)
     assert result.workers == 2 and result.runs == len(sets) * 25
     assert list(result.table["set"].unique()) == list(range(len(sets)))
     assert_matches(result.table, rust_sweep(tmp_path, GEARS, RESISTANCES))
     print(f"dask: {result.runs_per_second:.1f} runs/s on {result.workers} workers")
 
 
-def kill_a_worker_mid_sweep(client, demands, tmp_path, gears):
+def kill_a_worker_mid_sweep(client, tmp_path, gears):
     """A sweep of `gears` x RESISTANCES during which the first worker, holding tasks, is
     killed with SIGKILL as the first set arrives: no row lost or duplicated, the numbers of
     `regenblend sweep`."""
@@ -90,7 +85,7 @@ def kill_a_worker_mid_sweep(client, demands, tmp_path, gears):
             killed.append(len(client.processing(workers=[address])[address]))
             os.kill(victim, signal.SIGKILL)
 
-    result = run_sweep(client, FMU, sets, demands=demands, progress=False, on_result=kill_one)
+    result = run_sweep(client, FMU, sets, cli=CLI, progress=False, on_result=kill_one)
     assert killed and killed[0] >= 1, f"the killed worker held no task: {killed}"
     assert victim not in client.run(os.getpid).values(), "the killed worker still runs"
     t = result.table
@@ -100,26 +95,48 @@ def kill_a_worker_mid_sweep(client, demands, tmp_path, gears):
     return victim
 
 
-def test_a_worker_killed_mid_sweep_loses_and_duplicates_no_row(client, demands, tmp_path):
-    kill_a_worker_mid_sweep(client, demands, tmp_path, [6.0, 7.0, 8.0, 9.0, 10.0, 11.0])
+def test_a_worker_killed_mid_sweep_loses_and_duplicates_no_row(client, tmp_path):
+    kill_a_worker_mid_sweep(client, tmp_path, [6.0, 7.0, 8.0, 9.0, 10.0, 11.0])
 
 
 def test_a_grid_is_checked_on_the_client_naming_the_variable(tmp_path):
-    """Names that are no Real parameter of the FMU, values that are not finite and eq 10's
-    parameters are refused before any worker starts, naming the variable; through the
-    command line as a usage error."""
+    """Names that are no Real parameter of the FMU and values that are not finite are
+    refused before any worker starts, naming the variable; through the command line as a
+    usage error. Eq (10)'s parameters may be swept: the system FMU computes the demand from
+    its own."""
     for grid, phrase in [
-        ({"vehicle.gear_ratioo": [8.0]}, "--grid vehicle.gear_ratioo: no variable of RegenBlend.fmu"),
+        ({"vehicle.gear_ratioo": [8.0]}, "--grid vehicle.gear_ratioo: no variable of RegenBlendSystem.fmu"),
         ({"strategy": [1.0]}, "--grid strategy: a variable of another kind"),
         ({"machine.torque": [1.0]}, "--grid machine.torque: a variable of another kind"),
         ({"vehicle.gear_ratio": [8.0, float("nan")]}, "--grid vehicle.gear_ratio=nan: not a finite"),
-        ({"vehicle.drag_coefficient": [0.3]}, "vehicle.drag_coefficient: enters the wheel demand"),
     ]:
         with pytest.raises(ValueError, match=phrase.replace(".", r"\.").replace("=", "=")):
             parameter_sets(grid, FMU)
     assert len(parameter_sets({"vehicle.gear_ratio": [7.0, 8.0]}, FMU)) == 2
+    assert len(parameter_sets({"vehicle.drag_coefficient": [0.25, 0.3]}, FMU)) == 2
     r = subprocess.run([sys.executable, "-m", "regenblend_sweep", "--fmu", str(FMU), "--grid",
                         "vehicle.gear_ratioo=7,8", "--out", str(tmp_path)],
                        capture_output=True, text=True, env={**os.environ,
                                                             "PYTHONPATH": str(ROOT / "python")})
     assert r.returncode == 2 and "--grid vehicle.gear_ratioo: no variable" in r.stderr, r.stderr
+
+
+def test_a_sweep_over_eq_10s_parameters_gives_the_study_of_each_car(client, tmp_path):
+    """A grid over the mass (which enters eq (10)): each row is `regenblend study` of that
+    car, because the system FMU computes the demand from its own parameters."""
+    import json
+
+    sets = parameter_sets({"vehicle.mass": [1400.0, 2000.0]}, FMU)
+    result = run_sweep(client, FMU, sets, schedules=["udds"], strategies=[("optimal", "optimal")],
+                       cli=CLI, progress=False)
+    assert len(result.table) == 2
+    for _, row in result.table.iterrows():
+        car = tmp_path / f"car{row['set']}.toml"
+        car.write_text(f"[vehicle]\nmass_kg = {row['vehicle.mass']}\n")
+        study = tmp_path / f"study{row['set']}.json"
+        subprocess.run([str(CLI), "--params", str(car), "study", "--no-sensitivity", "--json",
+                        str(study), "--out", str(tmp_path)], check=True, capture_output=True)
+        want = next(x for x in json.loads(study.read_text())["rows"]
+                    if x["schedule"] == "udds" and x["strategy"] == "optimal")
+        assert row["wh_per_mile"] == pytest.approx(want["wh_per_mile"], rel=REL), (row, want)
+
