@@ -109,7 +109,7 @@ int main(int argc, char **argv) {
     Component *components[2] = {&rb, &vehicle};
     /* The master's order (Master._order): outputs without direct feedthrough first. */
     Link links[5] = {
-        {&vehicle, "speed", &rb, "speed", 0, 0},
+        {&vehicle, "coupling.speed", &rb, "speed", 0, 0},
         {&vehicle, "drive_demand", &rb, "drive_demand", 0, 0},
         {&vehicle, "brake_demand", &rb, "brake_demand", 0, 0},
         {&rb, "machine.torque", &vehicle, "machine.torque", 0, 0},

@@ -66,7 +66,7 @@ def archive_member(archive, name):
 
 # Every slice of every macOS library: (archive, entry, architecture, crate's cdylib name). The
 # FMI 2.0 darwin64 libraries are universal (two slices), the FMI 3.0 folders thin.
-RB, VEHICLE = "regenblend_fmu", "regenblend_vehicle_fmu"
+RB, VEHICLE = "regenblend_fmu", "regenblend_vehicle"
 SLICES = [
     ("RegenBlend.fmu", "binaries/darwin64/RegenBlend.dylib", "x86_64", RB),
     ("RegenBlend.fmu", "binaries/darwin64/RegenBlend.dylib", "arm64", RB),

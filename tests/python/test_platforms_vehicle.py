@@ -58,7 +58,7 @@ SSP_AARCH64_FMUS = {"resources/RegenBlend.fmu": DIST_DIR / "RegenBlend-linux-aar
                     "resources/RegenBlendVehicle.fmu": VEHICLE_AARCH64}
 DIST_SSPS = {SSP: SSP_FMUS, SSP_AARCH64: SSP_AARCH64_FMUS}
 # The values the loop exchanges, in the master's order (its connections, Master.order).
-EXCHANGED = ["Vehicle.speed", "Vehicle.drive_demand", "Vehicle.brake_demand",
+EXCHANGED = ["Vehicle.coupling.speed", "Vehicle.drive_demand", "Vehicle.brake_demand",
              "RegenBlend.machine.torque", "RegenBlend.friction.torque_at_wheels"]
 STEP = 0.1
 
