@@ -148,6 +148,13 @@ def test_the_us06_runs_as_in_regenblend_system_until_omsimulator_drops_a_warned_
     scale = np.max(np.abs(ours["Vehicle.speed"]))
     gap = np.abs(columns["Vehicle.speed"][:first + 1] - ours["Vehicle.speed"][:first + 1])
     assert np.max(gap) <= TOLERANCE * scale
+    # The dropped values cost the US06 its "same answer under any master": 0.48 % above
+    # the step-converged figure (the master is 0.02 % above it), where the other schedules
+    # equal the master to 1e-6 (docs/closed-loop.md).
+    from test_schedule_archives import converged_wh_per_mile
+    _, wh = figures(columns)
+    gap = wh / converged_wh_per_mile("us06") - 1
+    assert 0.002 < gap < 0.01, gap
 
 
 # Each component's parameter set in the archive.
