@@ -235,7 +235,10 @@ fn the_table_is_complete_and_its_setters_write_where_getters_read() {
     }
     // Every parameter RegenBlend has too is its row: value reference, name, type and, but
     // for what RegenBlend adds about eq (10) running outside its FMU, description.
-    for v in VARIABLES.iter().filter(|v| v.causality == Causality::Parameter) {
+    for v in VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter)
+    {
         let Some(rb) = model_description::variable_by_name(v.name) else {
             continue;
         };
