@@ -22,6 +22,13 @@ pub const AMPERE_HOUR: f64 = 3600.0;
 pub const KILOWATT_HOUR: f64 = 3.6e6;
 /// 1 mile in m (exact, international mile).
 pub const MILE: f64 = 1609.344;
+/// 1 Wh/mile in J/m (3600 J over 1609.344 m).
+pub const WH_PER_MILE: f64 = 3600.0 / MILE;
+
+/// Energy per distance in Wh/mile: `energy_j` in J over `distance_m` in m.
+pub fn wh_per_mile(energy_j: f64, distance_m: f64) -> f64 {
+    energy_j / 3600.0 / (distance_m / MILE)
+}
 /// 1 mph in m/s (exact).
 pub const MPH: f64 = 0.44704;
 /// km/h per m/s (exact).

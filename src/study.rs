@@ -12,7 +12,7 @@
 use crate::blend::Strategy;
 use crate::cosim::{CoSim, CoSimError, Outputs};
 use crate::machine::Region;
-use crate::params::MILE;
+use crate::params::wh_per_mile;
 use crate::schedule::Schedule;
 use crate::vehicle::{demand_trace, DriveTrace};
 use serde::Serialize;
@@ -135,7 +135,7 @@ pub fn run_trace(
     Ok(StudyRow {
         schedule: name.to_string(),
         strategy: strategy.label().to_string(),
-        wh_per_mile: t.battery_energy_j / 3600.0 / (t.distance_m / MILE),
+        wh_per_mile: wh_per_mile(t.battery_energy_j, t.distance_m),
         paper_wh_per_mile: paper_wh_per_mile(name, strategy),
         battery_energy_j: t.battery_energy_j,
         regenerated_energy_j: t.regenerated_energy_j,

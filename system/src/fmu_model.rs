@@ -11,7 +11,6 @@ use model_description::fmu_model::ModelError as RegenBlendError;
 use model_description::RegenBlend;
 use regenblend::schedule::ScheduleError;
 use regenblend_vehicle_fmu::fmu_model::{VehicleError, SCHEDULE_DIR};
-use regenblend_vehicle_fmu::params::ScheduleChoice;
 use regenblend_vehicle_fmu::Vehicle;
 use std::fmt;
 use std::ops::{Deref, DerefMut};
@@ -77,13 +76,9 @@ impl std::error::Error for FmuError {}
 
 /// The schedules of `vehicle_dir/schedules/`: the built-in ones and `own.csv` if there.
 pub fn read_schedules(vehicle_dir: &Path) -> Result<Schedules, FmuError> {
-    let dir = vehicle_dir.join(SCHEDULE_DIR);
-    let builtin = ScheduleChoice::ALL
-        .iter()
-        .map(|s| regenblend::schedule::load(&dir.join(format!("{}.csv", s.name()))))
-        .collect::<Result<Vec<_>, _>>()
-        .map_err(|e| FmuError::Vehicle(VehicleError::Schedule(e)))?;
-    let own_path = dir.join(OWN_SCHEDULE_FILE);
+    let builtin = regenblend_vehicle_fmu::fmu_model::read_schedules(vehicle_dir)
+        .map_err(FmuError::Vehicle)?;
+    let own_path = vehicle_dir.join(SCHEDULE_DIR).join(OWN_SCHEDULE_FILE);
     let own = if own_path.is_file() {
         Some(regenblend::schedule::load(&own_path).map_err(FmuError::OwnSchedule)?)
     } else {

@@ -17,13 +17,15 @@
 //! step is not used.
 
 use regenblend::cosim::{CoSim, CoSimError, Inputs as CoSimInputs, RangeWarning};
-use regenblend::params::{Validate, MILE};
+use regenblend::items::Items;
+use regenblend::params::{wh_per_mile, Validate};
 use regenblend::schedule::Schedule;
 use regenblend::vehicle::{demand_trace, DriveTrace};
 use regenblend_vehicle_fmu::error::ModelError as VehicleError;
 use regenblend_vehicle_fmu::model::{Inputs as VehicleInputs, OutsideSchedule, VehicleModel};
 use regenblend_vehicle_fmu::params::ScheduleChoice;
 use regenblend_vehicle_fmu::reference::Reference;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::sync::Arc;
 
@@ -39,36 +41,72 @@ regenblend::items! {
     }
 }
 
-regenblend::items! {
-    /// The schedule the system drives: a built-in one or the file of the user's own.
-    #[derive(Default)]
-    pub enum SystemSchedule: "SystemSchedule", "Drive schedule (resources/vehicle/schedules/<name>.csv)" {
-        /// Urban Dynamometer Driving Schedule.
-        #[default]
-        Udds = "udds", "Urban Dynamometer Driving Schedule, 1369 s",
-        /// FTP-75.
-        Ftp = "ftp", "FTP-75: the UDDS and its first 505 s again, 1874 s",
-        /// US06.
-        Us06 = "us06", "US06 supplemental FTP, aggressive and fast, 600 s",
-        /// New York City Cycle.
-        Nycc = "nycc", "New York City Cycle, 598 s",
-        /// Highway Fuel Economy Test.
-        Hwfet = "hwfet", "Highway Fuel Economy Test, 765 s",
-        /// The user's own: `resources/vehicle/schedules/own.csv` (time and speed).
-        Own = "own", "The user's own schedule, resources/vehicle/schedules/own.csv (time in s and speed; regenblend system --schedule FILE packs it)",
+/// The number of built-in schedules.
+const BUILTIN: usize = ScheduleChoice::ALL.len();
+
+/// The schedule the system drives: a built-in one (the vehicle FMU's `ScheduleChoice`, its
+/// items and their FMI values unchanged) or the file of the user's own, the item after them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SystemSchedule {
+    /// One of `regenblend::schedule::BUILTIN`.
+    Builtin(ScheduleChoice),
+    /// The user's own: `resources/vehicle/schedules/own.csv` (time and speed).
+    Own,
+}
+
+impl Default for SystemSchedule {
+    fn default() -> Self {
+        SystemSchedule::Builtin(ScheduleChoice::default())
+    }
+}
+
+/// Every schedule, in FMI order: the built-in ones, then the user's own.
+const ALL_SCHEDULES: [SystemSchedule; BUILTIN + 1] = {
+    let mut all = [SystemSchedule::Own; BUILTIN + 1];
+    let mut k = 0;
+    while k < BUILTIN {
+        all[k] = SystemSchedule::Builtin(ScheduleChoice::ALL[k]);
+        k += 1;
+    }
+    all
+};
+
+/// Their items: `ScheduleChoice`'s, then `own`.
+const SCHEDULE_ITEMS: [(&str, &str); BUILTIN + 1] = {
+    let mut items = [(
+        "own",
+        "The user's own schedule, resources/vehicle/schedules/own.csv (time in s and speed; \
+         regenblend system --schedule FILE packs it)",
+    ); BUILTIN + 1];
+    let mut k = 0;
+    while k < BUILTIN {
+        items[k] = ScheduleChoice::ITEMS[k];
+        k += 1;
+    }
+    items
+};
+
+impl Items for SystemSchedule {
+    const TYPE: &'static str = "SystemSchedule";
+    const DESCRIPTION: &'static str = "Drive schedule (resources/vehicle/schedules/<name>.csv)";
+    const ALL: &'static [Self] = &ALL_SCHEDULES;
+    const ITEMS: &'static [(&'static str, &'static str)] = &SCHEDULE_ITEMS;
+
+    fn index(self) -> usize {
+        match self {
+            SystemSchedule::Builtin(s) => s.index(),
+            SystemSchedule::Own => BUILTIN,
+        }
     }
 }
 
 impl SystemSchedule {
-    /// The built-in schedule of the same name, if this is one.
+    /// The built-in schedule, if this is one.
     pub fn builtin(self) -> Option<ScheduleChoice> {
-        ScheduleChoice::ALL.get(self.index()).copied()
-    }
-
-    /// The file name stem: the built-in's name, or `own`.
-    pub fn name(self) -> &'static str {
-        use regenblend::items::Items;
-        self.item()
+        match self {
+            SystemSchedule::Builtin(s) => Some(s),
+            SystemSchedule::Own => None,
+        }
     }
 }
 
@@ -200,11 +238,7 @@ impl Schedules {
 
     /// The built-in schedules of the library.
     pub fn library() -> Self {
-        let builtin = ScheduleChoice::ALL
-            .iter()
-            .map(|s| regenblend::schedule::builtin(s.name()).expect("built-in schedule"))
-            .collect();
-        Self::new(builtin, None)
+        Self::new(regenblend_vehicle_fmu::builtin_schedules(), None)
     }
 
     /// The samples of `choice`.
@@ -232,8 +266,6 @@ impl Schedules {
     }
 }
 
-use regenblend::items::Items;
-
 /// The system: one per FMU instance.
 #[derive(Debug, Clone)]
 pub struct SystemModel {
@@ -260,7 +292,7 @@ impl SystemModel {
     /// A system of `regenblend` and `vehicle` on `schedules`, driving the vehicle's
     /// schedule in the closed loop at 0.1 s internal steps.
     pub fn new(regenblend: CoSim, vehicle: VehicleModel, schedules: Schedules) -> Self {
-        let schedule = SystemSchedule::ALL[vehicle.params.schedule.index()];
+        let schedule = SystemSchedule::Builtin(vehicle.params.schedule);
         let mut m = Self {
             schedule,
             mode: LoopMode::default(),
@@ -484,7 +516,7 @@ impl SystemModel {
             }
         };
         let consumption = if distance > 0.0 {
-            t.battery_energy_j / 3600.0 / (distance / MILE)
+            wh_per_mile(t.battery_energy_j, distance)
         } else {
             0.0
         };

@@ -16,9 +16,6 @@ pub static LOOP_MODE: EnumType = enum_type::<LoopMode>();
 /// Every enumeration type, in TypeDefinitions order.
 pub static TYPES: [&EnumType; 4] = [&SCHEDULE, &LOOP_MODE, &STRATEGY, &GEAR_LOSS_WHEN_BRAKING];
 
-/// Wh/mile in J/m: 3600 J per Wh over 1609.344 m per mile.
-pub const WH_PER_MILE_IN_J_PER_M: f64 = 3600.0 / regenblend::params::MILE;
-
 /// Every unit a Real of the table uses.
 pub static UNITS: [Unit; 14] = [
     Unit::new("1", 0, 0, 0, 0, 0),
@@ -29,7 +26,7 @@ pub static UNITS: [Unit; 14] = [
     Unit::new("J", 1, 2, -2, 0, 0),
     Unit::new("N", 1, 1, -2, 0, 0),
     Unit::new("N.m", 1, 2, -2, 0, 0),
-    Unit::new("Wh/mile", 1, 1, -2, 0, 0).scaled(WH_PER_MILE_IN_J_PER_M),
+    Unit::new("Wh/mile", 1, 1, -2, 0, 0).scaled(regenblend::params::WH_PER_MILE),
     Unit::new("kg", 1, 0, 0, 0, 0),
     Unit::new("m", 0, 1, 0, 0, 0),
     Unit::new("m/s", 0, 1, -1, 0, 0),

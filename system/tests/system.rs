@@ -179,7 +179,7 @@ fn an_own_schedule_drives_both_loops() {
     assert!(rel(o.consumption_wh_per_mile, study.wh_per_mile) < 0.02);
     // Without the file, `own` is refused by name.
     let mut none = system(
-        SystemSchedule::Udds,
+        SystemSchedule::Builtin(ScheduleChoice::Udds),
         LoopMode::ClosedLoop,
         Schedules::library(),
     );
@@ -191,13 +191,17 @@ fn an_own_schedule_drives_both_loops() {
 #[test]
 fn states_round_trip_in_both_loops() {
     for mode in LoopMode::ALL.iter().copied() {
-        let mut m = system(SystemSchedule::Udds, mode, Schedules::library());
+        let mut m = system(
+            SystemSchedule::Builtin(ScheduleChoice::Udds),
+            mode,
+            Schedules::library(),
+        );
         m.step(200.05).unwrap();
         let saved = m.save_state();
         m.step(300.0).unwrap();
         let after = *m.outputs();
         let mut other = system(
-            SystemSchedule::Nycc,
+            SystemSchedule::Builtin(ScheduleChoice::Nycc),
             LoopMode::ClosedLoop,
             Schedules::library(),
         );
@@ -248,7 +252,7 @@ fn the_table_is_complete_and_its_setters_write_where_getters_read() {
     }
     // One value, both parts: the vehicle takes RegenBlend's mass when prepared.
     let mut m = System(system(
-        SystemSchedule::Udds,
+        SystemSchedule::Builtin(ScheduleChoice::Udds),
         LoopMode::ClosedLoop,
         Schedules::library(),
     ));

@@ -9,7 +9,7 @@ use crate::params::{ScheduleChoice, VehicleFmuParams};
 use crate::reference::Reference;
 use fmi_layer::{FmuModel, ModelInfo};
 use regenblend::params::ParamError;
-use regenblend::schedule::ScheduleError;
+use regenblend::schedule::{Schedule, ScheduleError};
 use std::fmt;
 use std::ops::{Deref, DerefMut};
 use std::path::{Path, PathBuf};
@@ -148,16 +148,19 @@ pub fn read_parameters(dir: &Path) -> Result<VehicleFmuParams, VehicleError> {
 }
 
 /// Reads every schedule choice's file from `dir/schedules/`, in `ScheduleChoice::ALL` order.
-pub fn read_references(dir: &Path) -> Result<Arc<[Reference]>, VehicleError> {
+pub fn read_schedules(dir: &Path) -> Result<Vec<Schedule>, VehicleError> {
     ScheduleChoice::ALL
         .iter()
         .map(|s| {
             let path = dir.join(SCHEDULE_DIR).join(format!("{}.csv", s.name()));
-            regenblend::schedule::load(&path)
-                .map(|schedule| Reference::new(&schedule))
-                .map_err(VehicleError::Schedule)
+            regenblend::schedule::load(&path).map_err(VehicleError::Schedule)
         })
         .collect()
+}
+
+/// [`read_schedules`] as reference traces.
+pub fn read_references(dir: &Path) -> Result<Arc<[Reference]>, VehicleError> {
+    Ok(read_schedules(dir)?.iter().map(Reference::new).collect())
 }
 
 impl FmuModel for Vehicle {

@@ -37,6 +37,7 @@ use fmi_layer::{DefaultExperiment, ModelInfo};
 use model::VehicleModel;
 use params::VehicleFmuParams;
 use reference::Reference;
+use regenblend::schedule::Schedule;
 use std::sync::{Arc, OnceLock};
 
 /// Model name and FMI model identifier (the shared library's name inside the FMU).
@@ -63,15 +64,19 @@ pub static INFO: ModelInfo<Vehicle> = ModelInfo {
     model_exchange: false,
 };
 
-/// The built-in schedules as reference traces, in `ScheduleChoice::ALL` order (what the
-/// FMU's resources hold; the start model and the tests use them).
-pub fn builtin_references() -> Arc<[Reference]> {
+/// The built-in schedules' samples, in `ScheduleChoice::ALL` order (what the FMU's
+/// resources hold).
+pub fn builtin_schedules() -> Vec<Schedule> {
     params::ScheduleChoice::ALL
         .iter()
-        .map(|s| {
-            Reference::new(&regenblend::schedule::builtin(s.name()).expect("built-in schedule"))
-        })
+        .map(|s| regenblend::schedule::builtin(s.name()).expect("built-in schedule"))
         .collect()
+}
+
+/// The built-in schedules as reference traces, in `ScheduleChoice::ALL` order (the start
+/// model and the tests use them).
+pub fn builtin_references() -> Arc<[Reference]> {
+    builtin_schedules().iter().map(Reference::new).collect()
 }
 
 /// The model every start value is read from.
