@@ -116,9 +116,8 @@ impl Tables {
                 let max_speed = max_speed(&machine);
                 let rows = (max_speed / speed_step).ceil() + 1.0;
                 if rows.is_nan() || rows > MAX_BOUNDARY_ROWS as f64 {
-                    return Err(LossMapError::TooLarge {
-                        nodes: rows.min(usize::MAX as f64) as usize,
-                    });
+                    let rows = rows.min(usize::MAX as f64) as usize;
+                    return Err(LossMapError::too_large(rows, &machine, max_speed));
                 }
                 BoundaryTable::build(&machine, max_speed, speed_step)
             }

@@ -80,8 +80,15 @@ pub struct NodeRow {
 pub enum LossMapError {
     /// A resolution that is not finite and positive.
     BadResolution { name: &'static str, value: f64 },
-    /// The grid would be unreasonably large.
-    TooLarge { nodes: usize },
+    /// The grid would be unreasonably large: `nodes` over the speeds up to
+    /// `max_speed_rad_s`, the machine's (its characteristic current Λ/L_d and its current
+    /// limit say whether field weakening bounds that speed at all).
+    TooLarge {
+        nodes: usize,
+        max_speed_rad_s: f64,
+        characteristic_current_a: f64,
+        current_limit_a: f64,
+    },
     /// No feasible point at zero speed: the parameters describe no usable machine.
     NoCapability,
     /// Exact P7 asked of a measured map, which has no dq parameters to solve.
@@ -95,8 +102,32 @@ impl fmt::Display for LossMapError {
                 let value = crate::text::Num(*value);
                 write!(f, "loss map {name} = {value}: must be finite and > 0")
             }
-            LossMapError::TooLarge { nodes } => {
-                write!(f, "a table of {nodes} entries at this resolution exceeds the limit ({MAX_NODES} loss-map nodes, {} boundary rows); coarsen the resolution", MAX_BOUNDARY_ROWS)
+            LossMapError::TooLarge {
+                nodes,
+                max_speed_rad_s,
+                characteristic_current_a,
+                current_limit_a,
+            } => {
+                let rpm = max_speed_rad_s / super::RAD_S_PER_RPM;
+                write!(
+                    f,
+                    "a table of {nodes} entries at this resolution exceeds the limit \
+                     ({MAX_NODES} loss-map nodes, {MAX_BOUNDARY_ROWS} boundary rows): the \
+                     machine reaches {} rad/s ({} rpm); coarsen the resolution",
+                    crate::text::Num(max_speed_rad_s.round()),
+                    crate::text::Num(rpm.round()),
+                )?;
+                if characteristic_current_a < current_limit_a {
+                    write!(
+                        f,
+                        ", or check the machine: its characteristic current \
+                         rotor_flux_wb / d_inductance_h = {} A is below current_limit_a = {} A, \
+                         so field weakening sets no speed limit (Table I: 402 A above 300 A)",
+                        crate::text::Num((characteristic_current_a * 10.0).round() / 10.0),
+                        crate::text::Num(*current_limit_a),
+                    )?;
+                }
+                Ok(())
             }
             LossMapError::NoCapability => write!(f, "no torque is feasible at zero speed"),
             LossMapError::MeasuredExact => write!(
@@ -109,6 +140,19 @@ impl fmt::Display for LossMapError {
 }
 
 impl std::error::Error for LossMapError {}
+
+impl LossMapError {
+    /// [`LossMapError::TooLarge`] of `nodes` for `machine`, whose top speed is `max_speed_rad_s`.
+    pub fn too_large(nodes: usize, machine: &Machine, max_speed_rad_s: f64) -> Self {
+        let p = &machine.machine;
+        LossMapError::TooLarge {
+            nodes,
+            max_speed_rad_s,
+            characteristic_current_a: p.rotor_flux_wb / p.d_inductance_h,
+            current_limit_a: p.current_limit_a,
+        }
+    }
+}
 
 /// Most speed rows of a boundary table: each costs a P1–P6 solve in exact mode, so this
 /// bounds the time of a boundary-table build (docs/performance.md's P1–P6 figure gives the
@@ -187,7 +231,7 @@ impl LossMap {
         let torques = (tb / torque_step_nm).ceil() - k_lo + 1.0;
         if (speeds * torques).is_nan() || speeds * torques > MAX_NODES as f64 {
             let nodes = (speeds * torques).min(usize::MAX as f64) as usize;
-            return Err(LossMapError::TooLarge { nodes });
+            return Err(LossMapError::too_large(nodes, machine, w_max));
         }
         let (n_speed, n_torque) = (speeds as usize, torques as usize);
         let nodes_total = n_speed * n_torque;
@@ -460,6 +504,29 @@ mod tests {
     use crate::params::Params;
 
     #[test]
+    fn a_machine_field_weakening_without_limit_is_named_when_its_map_is_too_large() {
+        // Λ/L_d = 0.18 / 0.0005841 = 308.2 A below I_max = 350 A: no speed bounds it.
+        let mut p = Params::default();
+        p.machine.rotor_flux_wb = 0.18;
+        p.machine.current_limit_a = 350.0;
+        let m = Machine::new(p.machine, p.battery);
+        let e = LossMap::build(&m, 2.0, 10.0).unwrap_err().to_string();
+        assert!(
+            e.contains("308.2 A is below current_limit_a = 350 A"),
+            "{e}"
+        );
+        assert!(e.contains("coarsen the resolution"), "{e}");
+        // Table I's machine (402 A above 300 A) at an absurd resolution: no such hint.
+        let t = Params::default();
+        let m = Machine::new(t.machine, t.battery);
+        let e = LossMap::build(&m, 1e-3, 1e-3).unwrap_err().to_string();
+        assert!(
+            e.contains("coarsen") && !e.contains("characteristic"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn absurd_resolutions_are_errors_not_panics() {
         let p = Params::default();
         let m = Machine::new(p.machine, p.battery);
@@ -470,7 +537,7 @@ mod tests {
             (1e-3, 1e-3),
         ] {
             match LossMap::build(&m, t, w) {
-                Err(LossMapError::TooLarge { nodes }) => assert!(nodes > MAX_NODES),
+                Err(LossMapError::TooLarge { nodes, .. }) => assert!(nodes > MAX_NODES),
                 other => panic!("{t} × {w}: {other:?}"),
             }
         }
