@@ -58,7 +58,7 @@ def converged_wh_per_mile(schedule):
     the whole schedule in one DoStep."""
     from fmpy import simulate_fmu
     fmu = ROOT / "target" / "fmu" / "RegenBlendSystem.fmu"
-    index = ["udds", "ftp", "us06", "nycc", "hwfet"].index(schedule) + 1
+    index = SCHEDULES.index(schedule) + 1  # the FMU's SystemSchedule items, in order
     r = simulate_fmu(str(fmu), stop_time=STOP_S[schedule], output_interval=STOP_S[schedule],
                      start_values={"schedule": index, "internal_step": 0.01},
                      output=["consumption"])
