@@ -24,7 +24,9 @@
 
 use crate::axle::AxleParams;
 use crate::blend::{BrakedAxle, FrictionMode, Strategy};
-use crate::cosim::{CoSimParams, LossModel, MotoringLimit, SocPolicy, StrategyIvReading};
+use crate::cosim::{
+    CoSimParams, LossModel, MotoringLimit, SocPolicy, StrategyIvReading, WarningStatus,
+};
 use crate::driver::DriverParams;
 use crate::machine::{MapError, MeasuredMap};
 use crate::params::{
@@ -46,6 +48,7 @@ pub struct ModelChoices {
     pub motoring_limit: MotoringLimit,
     pub strategy_iv_reading: StrategyIvReading,
     pub soc_policy: SocPolicy,
+    pub warning_status: WarningStatus,
     pub braked_axle: BrakedAxle,
     pub friction_mode: FrictionMode,
 }
@@ -95,6 +98,7 @@ impl CarFile {
                 motoring_limit: p.motoring_limit,
                 strategy_iv_reading: p.strategy_iv_reading,
                 soc_policy: p.soc_policy,
+                warning_status: p.warning_status,
                 braked_axle: p.braked_axle,
                 friction_mode: p.friction_mode,
             },
@@ -123,6 +127,7 @@ impl CarFile {
             friction_mode: m.friction_mode,
             axle: self.axle,
             soc_policy: m.soc_policy,
+            warning_status: m.warning_status,
         }
     }
 

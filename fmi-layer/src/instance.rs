@@ -254,12 +254,12 @@ impl<M: FmuModel, S: Standard> Instance<M, S> {
     }
 
     /// Logs every warning the model has (each once: the model keeps them until taken) and
-    /// says fmi2Warning if there was one.
+    /// returns the model's status for them ([`FmuModel::warning_status`]) if there was one.
     fn warnings(&mut self, call: S::Call) -> Status {
         let mut status = Status::OK;
         while let Some(w) = self.model.take_warning() {
             self.log(Status::Warning, &format!("{}: {w}", S::name(call)));
-            status = Status::Warning;
+            status = self.model.warning_status();
         }
         status
     }

@@ -204,6 +204,12 @@ pub trait FmuModel: Clone + 'static {
     /// returns fmi2Warning from the call. A model warns once per episode; polling must not
     /// allocate.
     fn take_warning(&mut self) -> Option<Self::Warning>;
+    /// The status a call returns when it logged a warning of [`FmuModel::take_warning`]:
+    /// `Warning` (the default), or `OK` where the model lets its user choose it for hosts
+    /// that take any Warning as a failure. The message is logged as a warning either way.
+    fn warning_status(&self) -> crate::fmi2::Status {
+        crate::fmi2::Status::Warning
+    }
     /// The model time.
     fn time(&self) -> f64;
     /// Model Exchange: the host sets the time (fmi2SetTime).

@@ -98,7 +98,66 @@ fn a_refused_step_beyond_the_range_warns_in_that_call<S: Standard>() {
     }
 }
 
+/// `warning_status = ok` (for hosts that take any Warning as a failure): leaving the range
+/// is logged as before, a warning naming the range, by the call that evaluates it, and
+/// `machine.range` says it, but the call returns OK; the choice is tunable, so switched
+/// back to `warning` mid-run the next episode returns Warning again. Both interfaces.
+fn warning_status_ok_logs_the_warning_and_returns_ok<S: Standard>() {
+    use regenblend::cosim::WarningStatus;
+    use regenblend::items::Items;
+    for interface in [Interface::CoSimulation, Interface::ModelExchange] {
+        let resources = Resources::default_params(&format!("status-ok-{}", S::PREFIX));
+        let log = Log::new();
+        let c = S::instantiate("status-ok", &resources, &log, interface);
+        let (speed, status) = ([vr("speed")], [vr("warning_status")]);
+        let said = |log: &Log| -> Vec<(i32, String)> {
+            let all = log.all();
+            log.clear();
+            all.into_iter().map(|e| (e.status, e.message)).collect()
+        };
+        // SAFETY: a live instance, freed at the end.
+        unsafe {
+            S::initialize(c, 0.0);
+            let ok = i64::from(WarningStatus::Ok.value());
+            assert_eq!(S::set_integers(c, &status, &[ok]), Status::OK);
+            log.clear();
+            assert_eq!(S::set_reals(c, &speed, &[100.0]), Status::OK);
+            assert_eq!(S::get_one(c, vr("machine.torque")), (Status::OK, 0.0));
+            let warned = said(&log);
+            assert_eq!(warned.len(), 1, "{interface:?} {warned:?}");
+            assert!(
+                warned[0].0 == Status::Warning as i32
+                    && warned[0].1.starts_with(S::PREFIX)
+                    && warned[0].1.contains("speed = 100 m/s")
+                    && warned[0].1.contains("(machine.range = overspeed)"),
+                "{interface:?} {warned:?}"
+            );
+            let mut range = [0];
+            assert_eq!(
+                S::get_integers(c, &[vr("machine.range")], &mut range),
+                Status::OK
+            );
+            let overspeed = regenblend::blend::OperatingRange::Overspeed.value();
+            assert_eq!(range[0], i64::from(overspeed));
+            // Back to the standard's status, a new episode: Warning.
+            let warning = i64::from(WarningStatus::Warning.value());
+            assert_eq!(S::set_integers(c, &status, &[warning]), Status::OK);
+            assert_eq!(S::set_reals(c, &speed, &[10.0]), Status::OK);
+            assert_eq!(S::get_one(c, vr("machine.torque")).0, Status::OK);
+            assert_eq!(S::set_reals(c, &speed, &[100.0]), Status::OK);
+            assert_eq!(S::get_one(c, vr("machine.torque")).0, Status::Warning);
+            let warned = said(&log);
+            assert!(
+                warned.len() == 1 && warned[0].1.contains("(machine.range = overspeed)"),
+                "{interface:?} {warned:?}"
+            );
+            S::free_instance(c);
+        }
+    }
+}
+
 for_both_standards!(
     a_restored_state_beyond_the_range_warns_at_the_restore_and_not_after,
     a_refused_step_beyond_the_range_warns_in_that_call,
+    warning_status_ok_logs_the_warning_and_returns_ok,
 );

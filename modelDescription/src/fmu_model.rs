@@ -3,6 +3,7 @@
 //! crate, with the parameters read from `resources/params.toml`.
 
 use crate::parameter_file::StartValueError;
+use fmi_layer::fmi2::Status;
 use fmi_layer::{FmuModel, ModelInfo};
 use regenblend::blend::cache::PreloadError;
 use regenblend::cosim::{CoSim, CoSimError, CoSimParams};
@@ -245,6 +246,10 @@ impl FmuModel for RegenBlend {
         self.0.take_warning()
     }
 
+    fn warning_status(&self) -> Status {
+        warning_status(self.params.warning_status)
+    }
+
     #[inline]
     fn time(&self) -> f64 {
         self.totals().time_s
@@ -268,5 +273,13 @@ impl FmuModel for RegenBlend {
 
     fn check_state(bytes: &[u8]) -> Result<(), ModelError> {
         CoSim::check_state(bytes).map_err(ModelError::CoSim)
+    }
+}
+
+/// The FMI status of a [`regenblend::cosim::WarningStatus`] (the system FMU's too).
+pub fn warning_status(choice: regenblend::cosim::WarningStatus) -> Status {
+    match choice {
+        regenblend::cosim::WarningStatus::Warning => Status::Warning,
+        regenblend::cosim::WarningStatus::Ok => Status::OK,
     }
 }

@@ -20,7 +20,7 @@ use fmi_layer::{EnumType, Variable};
 use regenblend::blend::{
     BrakedAxle, FrictionMode, OperatingRange, RegenLimit, Strategy, StrategyIvReading,
 };
-use regenblend::cosim::{LossModel, MotoringLimit, SocPolicy, SocRange};
+use regenblend::cosim::{LossModel, MotoringLimit, SocPolicy, SocRange, WarningStatus};
 use regenblend::machine::Region;
 use regenblend::params::GearLossWhenBraking;
 
@@ -37,9 +37,10 @@ pub static REGEN_LIMIT: EnumType = enum_type::<RegenLimit>();
 pub static OPERATING_RANGE: EnumType = enum_type::<OperatingRange>();
 pub static SOC_POLICY: EnumType = enum_type::<SocPolicy>();
 pub static SOC_RANGE: EnumType = enum_type::<SocRange>();
+pub static WARNING_STATUS: EnumType = enum_type::<WarningStatus>();
 
 /// Every enumeration type, in TypeDefinitions order.
-pub static TYPES: [&EnumType; 12] = [
+pub static TYPES: [&EnumType; 13] = [
     &STRATEGY,
     &STRATEGY_IV_READING,
     &LOSS_MODEL,
@@ -52,6 +53,7 @@ pub static TYPES: [&EnumType; 12] = [
     &OPERATING_RANGE,
     &SOC_POLICY,
     &SOC_RANGE,
+    &WARNING_STATUS,
 ];
 
 const ALL_INPUTS: &[&str] = &["speed", "brake_demand", "drive_demand"];
@@ -141,6 +143,7 @@ pub static VARIABLES: &[Variable<RegenBlend>] = &[
     enum_parameter!(1044, "motoring_limit", Fixed, MOTORING_LIMIT, motoring_limit, "Behaviour when the drive demand exceeds P1"),
     enum_parameter!(1045, "strategy_iv_reading", Fixed, STRATEGY_IV_READING, strategy_iv_reading, "Which reading of strategy IV applies"),
     enum_parameter!(1046, "soc_policy", Fixed, SOC_POLICY, soc_policy, "What a step does when battery.soc would leave [0, 1]: hold it at the bound with a Warning status, or refuse the step (Discard)"),
+    enum_parameter!(1047, "warning_status", Tunable, WARNING_STATUS, warning_status, "The status a call returns when it reports leaving the model's range: Warning, or OK for hosts that take any Warning as a failure (OMSimulator); the message is logged under logStatusWarning either way"),
     // ---- parameters: rear axle (seed 001)
     enum_parameter!(1050, "braked_axle", Fixed, BRAKED_AXLE, braked_axle, "Which wheels the machine brakes: all, or the rear axle with the seed 001 optimiser"),
     enum_parameter!(1051, "friction_mode", Fixed, FRICTION_MODE, friction_mode, "With the rear axle: friction blended by wire, or a fixed share beta of the demand"),

@@ -15,7 +15,8 @@
 //! DefaultExperiment over the schedule's length. Each component binds its own parameter set
 //! (`ssd:Component/ssd:ParameterBindings`): `resources/<component>.ssv`, whose names are the
 //! FMU's own variable names, unprefixed; the Vehicle's then binds inline the variant's
-//! `schedule` (a later binding at the same level takes priority, SSP 1.0). The quantities
+//! `schedule` (a later binding at the same level takes priority, SSP 1.0), RegenBlend's its
+//! `warning_status` ([`SYSTEM_WARNING_STATUS`]), each left out of the component's SSV. The quantities
 //! both FMUs read (the vehicle, the modelling options) are in both sets, from the one value
 //! of the car. Nothing is bound at the System level: libcosim and Ecos read the bindings of
 //! Components only (docs/simulators.md), and libcosim ignores a binding's `prefix`, so only
@@ -395,7 +396,16 @@ pub fn system_structure(schedule: ScheduleChoice, name: &str) -> String {
         ],
     );
     x.start("ssd:Elements", &[]);
-    rb.write_component(&mut x, None);
+    let status_type = Type::Enumeration(&model_description::table::WARNING_STATUS);
+    let status = Inline {
+        name: WARNING_STATUS,
+        parameters: vec![(
+            WARNING_STATUS,
+            status_type,
+            Value::Integer(SYSTEM_WARNING_STATUS.value()),
+        )],
+    };
+    rb.write_component(&mut x, Some(&status));
     let schedule_type = Type::Enumeration(&regenblend_vehicle_fmu::table::SCHEDULE);
     let value = Value::Integer(schedule.value());
     let binding = Inline {
@@ -513,12 +523,23 @@ fn write_oms_experiment(x: &mut Xml, name: &str) {
     );
 }
 
+/// RegenBlend's parameter that each SSD binds inline, to [`SYSTEM_WARNING_STATUS`], left out
+/// of [`REGENBLEND_SSV`].
+pub const WARNING_STATUS: &str = "warning_status";
+
+/// RegenBlend's `warning_status` in every SSD: `ok`. OMSimulator takes any Warning as a
+/// failure (it drops a get's values and stops the run at a step's: docs/simulators.md), and
+/// the SSP is the closed loop every engine is to run alike; RegenBlend still logs each
+/// episode of leaving its range under logStatusWarning, and `machine.range` says it.
+pub const SYSTEM_WARNING_STATUS: regenblend::cosim::WarningStatus =
+    regenblend::cosim::WarningStatus::Ok;
+
 /// The vehicle's parameter that each SSD binds inline (its variant's schedule), left out of
 /// [`VEHICLE_SSV`].
 pub const SCHEDULE: &str = "schedule";
 
 /// The components' parameter sets as (archive path, text): [`REGENBLEND_SSV`], every
-/// settable parameter of RegenBlend.fmu, and [`VEHICLE_SSV`], every one of the vehicle's but
+/// settable parameter of RegenBlend.fmu but its [`WARNING_STATUS`], which each SSD sets, and [`VEHICLE_SSV`], every one of the vehicle's but
 /// its [`SCHEDULE`], which each SSD sets; each at its start value in `models` (for the
 /// default system Table I and the documented defaults, for a car its values), under the
 /// FMU's own variable names, and named `models.name`.
@@ -528,7 +549,10 @@ pub fn parameter_sets(models: &Models) -> Vec<(String, String)> {
         vehicle(models.vehicle.clone()),
     );
     vec![
-        (rb.ssv.to_string(), rb.parameter_set(&models.name, &[])),
+        (
+            rb.ssv.to_string(),
+            rb.parameter_set(&models.name, &[WARNING_STATUS]),
+        ),
         (
             veh.ssv.to_string(),
             veh.parameter_set(&models.name, &[SCHEDULE]),

@@ -89,7 +89,8 @@ fn each_variant_sets_its_schedule_and_runs_its_length() {
         let text = system_structure(s, &ssd_name(Some(s)));
         let value = s.value();
         // The Vehicle component binds its SSV, then inline its variant's schedule by the
-        // FMU's own name; RegenBlend its SSV only; the System nothing.
+        // FMU's own name; RegenBlend its SSV, then inline warning_status = ok (OMSimulator
+        // takes any Warning as a failure); the System nothing.
         let flat = squash(&text);
         let binding = format!(
             "</ssd:Connectors><ssd:ParameterBindings>\
@@ -102,11 +103,18 @@ fn each_variant_sets_its_schedule_and_runs_its_length() {
             s.name()
         );
         assert!(flat.contains(&binding), "{s:?}");
-        assert!(flat.contains(
-            "</ssd:Connectors><ssd:ParameterBindings>\
-             <ssd:ParameterBinding source=\"resources/RegenBlend.ssv\"/>\
-             </ssd:ParameterBindings></ssd:Component><ssd:Component name=\"Vehicle\""
-        ));
+        assert!(
+            flat.contains(
+                "</ssd:Connectors><ssd:ParameterBindings>\
+                 <ssd:ParameterBinding source=\"resources/RegenBlend.ssv\"/><ssd:ParameterBinding>\
+                 <ssd:ParameterValues><ssv:ParameterSet version=\"1.0\" name=\"warning_status\">\
+                 <ssv:Parameters><ssv:Parameter name=\"warning_status\" description=\"WarningStatus: ok\">\
+                 <ssv:Integer value=\"2\"/></ssv:Parameter></ssv:Parameters>\
+                 </ssv:ParameterSet></ssd:ParameterValues></ssd:ParameterBinding>\
+                 </ssd:ParameterBindings></ssd:Component><ssd:Component name=\"Vehicle\""
+            ),
+            "{s:?}: {flat}"
+        );
         assert_eq!(text.matches("<ssd:ParameterBindings>").count(), 2, "{s:?}");
         assert_eq!(text.matches("<ssd:ParameterBinding ").count(), 2, "{s:?}");
         assert!(!text.contains("Vehicle.schedule") && !text.contains("prefix="));
@@ -170,7 +178,10 @@ fn each_parameter_set_holds_its_fmus_settable_parameters_under_their_own_names()
         .filter(|v| v.causality == Causality::Parameter)
         .map(|v| v.name)
         .collect();
-    for (text, names, skip) in [(rb_text, &rb, None), (veh_text, &veh, Some("schedule"))] {
+    for (text, names, skip) in [
+        (rb_text, &rb, Some("warning_status")),
+        (veh_text, &veh, Some("schedule")),
+    ] {
         assert!(text.contains("<ssv:ParameterSet xmlns:ssc=") && text.contains("name=\"TableI\""));
         for name in names.iter().filter(|n| Some(**n) != skip) {
             assert!(
@@ -188,6 +199,7 @@ fn each_parameter_set_holds_its_fmus_settable_parameters_under_their_own_names()
         );
     }
     assert!(!veh_text.contains("<ssv:Parameter name=\"schedule\""));
+    assert!(!rb_text.contains("<ssv:Parameter name=\"warning_status\""));
     // The quantities both FMUs read: one value in both sets (Table I's gear ratio).
     let gear =
         "<ssv:Parameter name=\"vehicle.gear_ratio\">\n      <ssv:Real value=\"8.125\" unit=\"1\"/>";

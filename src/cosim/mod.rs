@@ -32,7 +32,7 @@ mod totals;
 
 pub use crate::blend::{LossModel, MotoringLimit, StrategyIvReading};
 pub use error::CoSimError;
-pub use range::{RangeWarning, SocPolicy, SocRange};
+pub use range::{RangeWarning, SocPolicy, SocRange, WarningStatus};
 pub use state::{STATE_FORMAT_VERSION, STATE_MAGIC};
 pub use totals::Totals;
 
@@ -62,6 +62,8 @@ pub struct CoSimParams {
     pub axle: AxleParams,
     /// What a step does when the state of charge would leave [0, 1].
     pub soc_policy: SocPolicy,
+    /// The status of a call that reports leaving the model's range.
+    pub warning_status: WarningStatus,
 }
 
 impl Default for CoSimParams {
@@ -79,6 +81,7 @@ impl Default for CoSimParams {
             friction_mode: FrictionMode::default(),
             axle: AxleParams::default(),
             soc_policy: SocPolicy::default(),
+            warning_status: WarningStatus::default(),
         }
     }
 }

@@ -28,6 +28,23 @@ crate::items! {
 }
 
 crate::items! {
+    /// The status a call returns when it reports leaving the model's range (a
+    /// [`RangeWarning`]). The message is logged under `logStatusWarning` either way, and
+    /// `machine.range` and `battery.soc_range` say it; only the returned status differs.
+    #[derive(Default)]
+    pub enum WarningStatus: "WarningStatus", "The status a call returns when it reports leaving the model's range (the message is logged under logStatusWarning either way)" {
+        /// Warning, the standard's status for a problem after which the computation can
+        /// continue. Default: a host that checks statuses sees it.
+        #[default]
+        Warning = "warning", "Warning: the standard's status for a problem after which the computation continues",
+        /// OK, for hosts that take any Warning as a failure: OMSimulator drops the values
+        /// of a get and stops the simulation at a step that returns one (docs/simulators.md).
+        Ok = "ok",
+            "OK, for hosts that take any Warning as a failure (OMSimulator drops a get's values and stops at a step's); the message is still logged",
+    }
+}
+
+crate::items! {
     /// Whether the state of charge was held at a bound by the last step (`SocPolicy::Saturate`).
     #[derive(Default)]
     pub enum SocRange: "SocRange", "Whether the last step held the state of charge at a bound (soc_policy = saturate)" {

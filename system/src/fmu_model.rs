@@ -154,6 +154,11 @@ impl FmuModel for System {
         self.0.take_warning()
     }
 
+    /// RegenBlend's choice, for the warnings of both parts.
+    fn warning_status(&self) -> fmi_layer::fmi2::Status {
+        model_description::fmu_model::warning_status(self.regenblend.params.warning_status)
+    }
+
     fn time(&self) -> f64 {
         self.time_s()
     }

@@ -8,13 +8,19 @@ use crate::fmu_model::System;
 use crate::model::{LoopMode, SystemSchedule};
 use fmi_layer::{EnumType, Unit, Variable};
 use model_description::derive::enum_type;
-use model_description::table::{GEAR_LOSS_WHEN_BRAKING, STRATEGY};
+use model_description::table::{GEAR_LOSS_WHEN_BRAKING, STRATEGY, WARNING_STATUS};
 
 pub static SCHEDULE: EnumType = enum_type::<SystemSchedule>();
 pub static LOOP_MODE: EnumType = enum_type::<LoopMode>();
 
 /// Every enumeration type, in TypeDefinitions order.
-pub static TYPES: [&EnumType; 4] = [&SCHEDULE, &LOOP_MODE, &STRATEGY, &GEAR_LOSS_WHEN_BRAKING];
+pub static TYPES: [&EnumType; 5] = [
+    &SCHEDULE,
+    &LOOP_MODE,
+    &STRATEGY,
+    &GEAR_LOSS_WHEN_BRAKING,
+    &WARNING_STATUS,
+];
 
 /// Every unit a Real of the table uses.
 pub static UNITS: [Unit; 14] = [
@@ -53,6 +59,7 @@ pub const PARAMETERS: &[&str] = &[
     "vehicle.gear_ratio",
     "vehicle.gear_efficiency",
     "options.gear_loss_when_braking",
+    "warning_status",
 ];
 
 /// An output at `SystemModel::outputs().<field>`.
@@ -144,4 +151,5 @@ pub static VARIABLES: &[Variable<System>] = &[
     shared!(vehicle.gear_ratio),
     shared!(vehicle.gear_efficiency),
     shared!(options.gear_loss_when_braking),
+    fmi_layer::enum_parameter!(System; 1047, "warning_status", fmi_layer::Variability::Tunable, WARNING_STATUS, "regenblend.warning_status", "The status a call returns when it reports leaving the model's range: Warning, or OK for hosts that take any Warning as a failure (OMSimulator); the message is logged under logStatusWarning either way", regenblend::items::Items::value, <_ as regenblend::items::Items>::ALL, regenblend.params.warning_status),
 ];

@@ -6,13 +6,13 @@ say), as built (target/fmu) and as distributed (target/dist):
   archive as a variant, and its CLI runs SystemStructure.ssd);
 - clean logs (`importers.omsimulator_problems`), where on the US06 RegenBlend's warnings that
   the demand is beyond the machine's limit P1 are accepted: they are the model saying it
-  leaves its range, as it must (`regenblend_system` counts them too);
-- the speed trace and Wh/mile equal `regenblend_system`'s to 1e-6 relative, but on the US06
-  after its first warning: OMSimulator 3.0 drops the values of a get that returns
-  fmi2Warning (ComponentFMUCS.cpp, getReal: `if (fmi2OK != fmi2_getReal(...)) return
-  oms_status_error`), and RegenBlend reports a range episode's start from the call that
-  evaluates it, fmi2GetReal there, so at that step the vehicle is passed the previous torque
-  (tested: exactly at the warned steps, nowhere else);
+  leaves its range, as it must;
+- the speed trace and Wh/mile equal `regenblend_system`'s to 1e-6 relative on every
+  schedule, the US06 included: there RegenBlend logs each episode beyond P1 and, with the
+  SSP's `warning_status = ok`, returns OK, because OMSimulator 3.0 drops the values of a get
+  that returns fmi2Warning (ComponentFMUCS.cpp, getReal: `if (fmi2OK != fmi2_getReal(...))
+  return oms_status_error`); with `warning` the vehicle is passed the previous torque at
+  exactly the warned steps (tested, the limitation pinned);
 - every parameter of the components' parameter sets is applied (each bound in its
   ssd:Component, resources/<component>.ssv with the FMU's own names), enumerations included
   (ssv:Integer): sets with every value moved off its default read back so from OMSimulator's
@@ -127,34 +127,52 @@ def test_every_system_runs_in_omsimulator_as_in_regenblend_system(folder, ssd, t
 
 
 @pytest.mark.parametrize("folder", list(SSPS))
-def test_the_us06_runs_as_in_regenblend_system_until_omsimulator_drops_a_warned_value(
-        folder, tmp_path):
+def test_the_us06_runs_as_in_regenblend_system_and_says_where_it_is_beyond_p1(folder, tmp_path):
+    """The US06 asks for more than P1: RegenBlend logs each episode under logStatusWarning,
+    and with the SSP's warning_status = ok returns OK from the call, so OMSimulator keeps
+    the values (it drops those of a get that returns fmi2Warning, and stops at a step that
+    does). The run is then the master's to 1e-6, within 0.2 % of the step-converged figure."""
     ssp = ssp_of(folder)
+    status, log, columns = omsimulator_run(ssp, "us06.ssd", tmp_path)
+    assert I.omsimulator_problems(status, log, BEYOND_P1) == [], log[-3000:]
+    warned = re.findall(r"RegenBlend/logStatusWarning: fmi2GetReal: .* t = ([0-9.]+) s", log)
+    assert len(warned) > 10, "US06 warns beyond P1, in the log"
+    t = columns["time"]
+    assert t[-1] == pytest.approx(600.0)
+    # The vehicle integrates RegenBlend's torque of every point, warned ones included.
+    assert np.array_equal(columns["Vehicle.machine.torque"], columns["RegenBlend.machine.torque"])
+    wh = assert_equal_to_master(columns, ssp, "us06.ssd", f"{folder} us06.ssd")
+    from test_schedule_archives import converged_wh_per_mile
+    assert abs(wh / converged_wh_per_mile("us06") - 1) < 0.002, wh
+
+
+def test_with_warning_status_warning_omsimulator_drops_the_warned_values(tmp_path):
+    """The limitation the SSP's warning_status = ok avoids, pinned: with the FMU's default
+    (warning) OMSimulator drops the values of a get that returns fmi2Warning (ComponentFMUCS.cpp,
+    getReal: `if (fmi2OK != fmi2_getReal(...)) return oms_status_error`), so at exactly the
+    warned steps the vehicle is passed the previous torque, and the US06 ends 0.2-1 % high."""
+    ssp = tmp_path / "warning.ssp"
+    with zipfile.ZipFile(ssp_of("development")) as z, zipfile.ZipFile(ssp, "w") as w:
+        for item in z.infolist():
+            data = z.read(item.filename)
+            if item.filename == "us06.ssd":
+                data, n = re.subn(rb'(name="warning_status" description="WarningStatus: )ok'
+                                  rb'(">\s*<ssv:Integer value=")2"', rb'\1warning\g<2>1"', data)
+                assert n == 1, "the SSD binds warning_status inline"
+            w.writestr(item, data)
     status, log, columns = omsimulator_run(ssp, "us06.ssd", tmp_path)
     assert I.omsimulator_problems(status, log, BEYOND_P1) == [], log[-3000:]
     warned = sorted({round(float(t), 1) for t in re.findall(
         r"RegenBlend/logStatusWarning: fmi2GetReal: .* t = ([0-9.]+) s", log)})
     assert warned, "US06 warns beyond P1"
     t = columns["time"]
-    # Where the vehicle's torque input is not RegenBlend's torque output of that point:
-    # steps at which RegenBlend warned, and at least the first one.
     stale = np.round(t[columns["Vehicle.machine.torque"] != columns["RegenBlend.machine.torque"]],
                      1)
     assert len(stale) > 0 and set(stale) <= set(warned) and stale[0] == warned[0], (
         stale, warned[:10])
-    # Until then, the system is regenblend_system's.
-    first = int(np.searchsorted(t, warned[0]))
-    ours = simulate(str(ssp), "us06.ssd", record=RECORD)
-    scale = np.max(np.abs(ours["Vehicle.speed"]))
-    gap = np.abs(columns["Vehicle.speed"][:first + 1] - ours["Vehicle.speed"][:first + 1])
-    assert np.max(gap) <= TOLERANCE * scale
-    # The dropped values cost the US06 its "same answer under any master": 0.48 % above
-    # the step-converged figure (the master is 0.02 % above it), where the other schedules
-    # equal the master to 1e-6 (docs/closed-loop.md).
     from test_schedule_archives import converged_wh_per_mile
     _, wh = figures(columns)
-    gap = wh / converged_wh_per_mile("us06") - 1
-    assert 0.002 < gap < 0.01, gap
+    assert 0.002 < wh / converged_wh_per_mile("us06") - 1 < 0.01, wh
 
 
 # Each component's parameter set in the archive.
@@ -226,7 +244,8 @@ def test_every_parameter_of_the_set_is_applied_enumerations_included(tmp_path):
     assert I.omsimulator_problems(status, log) == [], log[-3000:]
     read = I.read_csv(tmp_path / "r.csv", "RegenBlendVehicle.RegenBlendVehicle.")
     settable = {n for n, v in variables.items() if v.causality == "parameter"
-                and v.initial == "exact" and n != "Vehicle.schedule"}
+                and v.initial == "exact"
+                and n not in ("Vehicle.schedule", "RegenBlend.warning_status")}
     assert set(expected) == settable
     for name, value in expected.items():
         got = read[name][0]

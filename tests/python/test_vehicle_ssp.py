@@ -110,7 +110,9 @@ def test_every_ssd_and_the_parameter_sets_validate_against_the_ssp_1_0_schema(ss
     assert ssd.system.parameterBindings == []
     for c in ssd.system.elements:
         sources = [b.source for b in c.parameterBindings]
-        assert sources == ([SSVS[c.name], None] if c.name == "Vehicle" else [SSVS[c.name]])
+        # Each its SSV, then inline the variant's schedule (Vehicle) and warning_status
+        # (RegenBlend).
+        assert sources == [SSVS[c.name], None]
     sizes = [len(read_ssv(ssp, resource=s, validate=True).parameters) for s in SSVS.values()]
     assert sizes[0] > 40 and sizes[1] > 15, sizes
 
@@ -143,6 +145,10 @@ def test_connectors_and_parameters_match_the_fmus_inside(ssp):
         v = {x.name: x for x in mds[comp].modelVariables}[var]
         assert v.causality == "parameter" and v.initial == "exact", name
         if name == "Vehicle.schedule":
+            continue
+        if name == "RegenBlend.warning_status":
+            # ok in every SSD: OMSimulator takes any Warning as a failure (docs/simulators.md).
+            assert (p.type, p.value, v.start) == ("Integer", 2, "1"), name
             continue
         if p.type == "Real":
             assert p.value == float(v.start), name
@@ -353,15 +359,24 @@ def test_us06_energy_agrees_with_the_open_loop_once_the_machine_may_exceed_p1(ss
     assert saturated["distance_m"] < runs["us06", 0.1]["Vehicle.reference_distance"][-1] - 100
 
 
-def test_leaving_the_range_is_said_by_the_fmu_that_leaves_it(ssp):
+def test_leaving_the_range_is_said_by_the_fmu_that_leaves_it(ssp, capfd):
     """RegenBlend warns beyond P1 on the US06 (the vehicle does not: it integrates what it
-    gets), nobody on the UDDS, and the vehicle once when run past its schedule's end."""
+    gets), nobody on the UDDS, and the vehicle once when run past its schedule's end: with
+    RegenBlend's warning_status = warning as fmi2Warning statuses; with the SSP's ok the
+    same messages in the log and RegenBlend's statuses OK."""
+    warning = {"RegenBlend.warning_status": "warning"}
     for ssd, stop, expected in [("us06.ssd", None, "RegenBlend"), ("udds.ssd", None, None),
                                 ("nycc.ssd", 620.0, "Vehicle")]:
-        with Master(ssp, ssd) as m:
+        with Master(ssp, ssd, parameters=warning) as m:
             m.run(step_size=1.0, stop_time=stop, record=RECORD)
             warned = {name for name, n in m.warnings.items() if n > 0}
         assert warned == ({expected} if expected else set()), (ssd, m.warnings)
+    said = capfd.readouterr().err.count("beyond the machine's limit P1")
+    assert said > 0
+    with Master(ssp, "us06.ssd") as m:
+        m.run(step_size=1.0, stop_time=None, record=RECORD)
+        assert m.warnings["RegenBlend"] == 0, m.warnings
+    assert capfd.readouterr().err.count("beyond the machine's limit P1") == said
 
 
 def test_fmpy_simulate_ssp_runs_the_default_system_and_latency_steps_compensates_its_jacobi_master(ssp):
@@ -421,4 +436,6 @@ def test_the_master_survives_a_logger_fmpy_left_pointing_at_freed_memory():
                        timeout=300)
     assert r.returncode == 0, (r.returncode, r.stderr[-3000:])
     steps, warnings = r.stdout.split()[-2:]
-    assert int(steps) > 5000 and int(warnings) > 0, r.stdout
+    # The SSP's warning_status = ok: OK statuses, the warnings in the live logger's output.
+    assert int(steps) > 5000 and int(warnings) == 0, r.stdout
+    assert r.stderr.count("beyond the machine's limit P1") > 10, r.stderr[-3000:]

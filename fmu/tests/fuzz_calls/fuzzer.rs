@@ -209,9 +209,30 @@ impl<S: Adapter> Fuzzer<S> {
     ) -> Outcome {
         let kind = slot.map_or("-", |k| label(self.interface(k)));
         self.record(function, kind, e.class, got);
+        // A range warning comes with the status `warning_status` chooses: Warning (what
+        // the expectation of OK then allows) or OK, and is true either way.
         let range_warning = got == Status::Warning
             && e.statuses.contains(&Status::OK)
-            && slot.is_some_and(|k| self.truthful_range_warnings(function, k));
+            && slot.is_some_and(|k| {
+                !self.warnings_return_ok(k) && self.truthful_range_warnings(function, k)
+            });
+        if let Some(k) = slot.filter(|_| got == Status::OK) {
+            let said = self.slots[k]
+                .log
+                .all()
+                .iter()
+                .any(|m| is_range_warning::<S>(function, m));
+            if said && !(self.warnings_return_ok(k) && self.truthful_range_warnings(function, k)) {
+                return Err(self.fail(&format!(
+                    "{function} returned OK beside a range warning, warning_status {}",
+                    if self.warnings_return_ok(k) {
+                        "ok"
+                    } else {
+                        "warning"
+                    }
+                )));
+            }
+        }
         if !e.statuses.contains(&got) && !range_warning {
             let names: Vec<&str> = e.statuses.iter().map(|s| status_name(*s)).collect();
             let logged: Vec<String> = slot
@@ -472,6 +493,13 @@ impl<S: Adapter> Fuzzer<S> {
     /// The interface slot `k` was instantiated for.
     pub fn interface(&self, k: usize) -> Interface {
         self.slots[k].m.s.interface
+    }
+
+    /// Whether slot `k`'s `warning_status` is `ok` (range warnings return OK).
+    fn warnings_return_ok(&self, k: usize) -> bool {
+        use regenblend::items::Items;
+        let ok = regenblend::cosim::WarningStatus::Ok.value();
+        self.slots[k].m.s.values.get(&vr("warning_status")) == Some(&Value::Integer(ok))
     }
 
     /// Whether the warnings slot `k` logged are all the model's range warnings (once per
