@@ -16,9 +16,9 @@
 //! (`ssd:Component/ssd:ParameterBindings`): `resources/<component>.ssv`, whose names are the
 //! FMU's own variable names, unprefixed; the Vehicle's then binds inline the variant's
 //! `schedule` (a later binding at the same level takes priority, SSP 1.0), RegenBlend's its
-//! `warning_status` ([`SYSTEM_WARNING_STATUS`]), each left out of the component's SSV. The quantities
-//! both FMUs read (the vehicle, the modelling options) are in both sets, from the one value
-//! of the car. Nothing is bound at the System level: libcosim and Ecos read the bindings of
+//! `warning_status` ([`CLOSED_LOOP_WARNING_STATUS`]), each left out of the component's
+//! SSV. The quantities both FMUs read (the vehicle, the modelling options) are in both
+//! sets, from the one value of the car. Nothing is bound at the System level: libcosim and Ecos read the bindings of
 //! Components only (docs/simulators.md), and libcosim ignores a binding's `prefix`, so only
 //! a component's own set with bare names reaches them. libcosim applies a component's first
 //! set (its SSV: the schedule is the FMU's start there, which is what
@@ -46,6 +46,7 @@ use fmi_layer::xml::{value_text, Xml};
 use fmi_layer::{Causality, EnumType, Type, Unit, Value, Variable};
 use model_description::RegenBlend;
 use regenblend::items::Items;
+use regenblend_system_fmu::model::CLOSED_LOOP_WARNING_STATUS;
 use regenblend_vehicle_fmu::params::ScheduleChoice;
 use regenblend_vehicle_fmu::Vehicle;
 
@@ -402,7 +403,7 @@ pub fn system_structure(schedule: ScheduleChoice, name: &str) -> String {
         parameters: vec![(
             WARNING_STATUS,
             status_type,
-            Value::Integer(SYSTEM_WARNING_STATUS.value()),
+            Value::Integer(CLOSED_LOOP_WARNING_STATUS.value()),
         )],
     };
     rb.write_component(&mut x, Some(&status));
@@ -523,16 +524,9 @@ fn write_oms_experiment(x: &mut Xml, name: &str) {
     );
 }
 
-/// RegenBlend's parameter that each SSD binds inline, to [`SYSTEM_WARNING_STATUS`], left out
+/// RegenBlend's parameter that each SSD binds inline, to [`CLOSED_LOOP_WARNING_STATUS`], left out
 /// of [`REGENBLEND_SSV`].
 pub const WARNING_STATUS: &str = "warning_status";
-
-/// RegenBlend's `warning_status` in every SSD: `ok`. OMSimulator takes any Warning as a
-/// failure (it drops a get's values and stops the run at a step's: docs/simulators.md), and
-/// the SSP is the closed loop every engine is to run alike; RegenBlend still logs each
-/// episode of leaving its range under logStatusWarning, and `machine.range` says it.
-pub const SYSTEM_WARNING_STATUS: regenblend::cosim::WarningStatus =
-    regenblend::cosim::WarningStatus::Ok;
 
 /// The vehicle's parameter that each SSD binds inline (its variant's schedule), left out of
 /// [`VEHICLE_SSV`].

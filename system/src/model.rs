@@ -16,7 +16,7 @@
 //! left-rectangle rule; a DoStep ending between samples holds the last one. The internal
 //! step is not used.
 
-use regenblend::cosim::{CoSim, CoSimError, Inputs as CoSimInputs, RangeWarning};
+use regenblend::cosim::{CoSim, CoSimError, Inputs as CoSimInputs, RangeWarning, WarningStatus};
 use regenblend::items::Items;
 use regenblend::params::{wh_per_mile, Validate};
 use regenblend::schedule::Schedule;
@@ -288,10 +288,20 @@ pub struct SystemModel {
     outputs: Outputs,
 }
 
+/// RegenBlend's `warning_status` in the closed loop, the system FMU's start and every SSD's
+/// binding: `ok`. Both are for hosts that run the loop unattended, and fmusim and
+/// OMSimulator stop at a DoStep that returns Warning (OMSimulator also drops the values of
+/// a get that does: docs/simulators.md); the loop still logs each episode of leaving the
+/// range under logStatusWarning. RegenBlend.fmu on its own keeps the car's (default
+/// `warning`), and a host may set either.
+pub const CLOSED_LOOP_WARNING_STATUS: WarningStatus = WarningStatus::Ok;
+
 impl SystemModel {
     /// A system of `regenblend` and `vehicle` on `schedules`, driving the vehicle's
-    /// schedule in the closed loop at 0.1 s internal steps.
-    pub fn new(regenblend: CoSim, vehicle: VehicleModel, schedules: Schedules) -> Self {
+    /// schedule in the closed loop at 0.1 s internal steps, RegenBlend's `warning_status`
+    /// [`CLOSED_LOOP_WARNING_STATUS`].
+    pub fn new(mut regenblend: CoSim, vehicle: VehicleModel, schedules: Schedules) -> Self {
+        regenblend.params.warning_status = CLOSED_LOOP_WARNING_STATUS;
         let schedule = SystemSchedule::Builtin(vehicle.params.schedule);
         let mut m = Self {
             schedule,

@@ -199,7 +199,7 @@ LIBCOSIM_DROPS = re.compile(r"FMI 2\.0 Enumeration variable type not supported, 
                             r"with name (\S+) will be ignored")
 
 
-@pytest.mark.parametrize("fmu,count", [(REGENBLEND["fmi2"], 12), (VEHICLE, 3)])
+@pytest.mark.parametrize("fmu,count", [(REGENBLEND["fmi2"], 13), (VEHICLE, 3)])
 def test_libcosim_drops_every_enumeration_variable(libcosim, fmu, count):
     """fmi/v2/fmu.cpp:84 (libcosim 0.11.2): an FMI 2.0 Enumeration is left out of the
     model's variables, logged once each; `strategy` is not among them, so it can be neither

@@ -20,7 +20,9 @@ what the project already computes and in every importer and engine the tests hav
 - schedule = own without own.csv is refused, the FMU's message naming the file.
 """
 
+import re
 import shutil
+import subprocess
 import sys
 import zipfile
 
@@ -165,7 +167,7 @@ def test_one_dostep_over_the_schedule_is_dosteps_of_a_tenth(schedule, mode, stan
 # What an engine always says about this FMU, each with its reason (docs/simulators.md).
 LIBCOSIM_ACCEPTED = [
     (r"\[warning\] FMI 2\.0 Enumeration variable type not supported, variable with name "
-     r"(schedule|mode|strategy|options\.gear_loss_when_braking) will be ignored",
+     r"(schedule|mode|strategy|options\.gear_loss_when_braking|warning_status) will be ignored",
      "libcosim drops every Enumeration (fmi/v2/fmu.cpp:84): the start values run"),
     (r"\[error\]\s+\[FMI Library: FMI2XML\] Start attribute is required for this causality, "
      r"variability and initial combination",
@@ -174,7 +176,7 @@ LIBCOSIM_ACCEPTED = [
 ]
 ECOS_ACCEPTED = [
     (r"^\[[^]]+\] \[ecos\] \[warning\] Variable named '(schedule|mode|strategy|"
-     r"options\.gear_loss_when_braking)' is of unsupported type, skipping\.$",
+     r"options\.gear_loss_when_braking|warning_status)' is of unsupported type, skipping\.$",
      "Ecos drops every FMI 3.0 Enumeration (fmi3_model_description.cpp:73-74): the start "
      "values run"),
     (r'^Function "fmi3GetVersion" is not provided by this FMU\.$',
@@ -277,6 +279,114 @@ def test_every_tool_runs_the_closed_loop_cleanly_with_fmpys_figure(tool, standar
     assert problems == [], log[-3000:]
     assert t == pytest.approx(stop, abs=1e-6), f"{tool} stopped at {t} s"
     assert consumption == pytest.approx(fmpy, rel=TOLERANCE), (tool, consumption, fmpy)
+
+
+# ---------------------------------------------------------------- leaving the range
+
+# The system's messages beyond P1 on the US06, as each tool logs them: the model says it
+# leaves its range (the statuses OK: warning_status starts at ok, see below).
+BEYOND_P1 = [
+    (r"logStatusWarning\]? ?:? ?fmi[23]DoStep: RegenBlend: drive_demand = .* beyond the "
+     r"machine's limit P1", "the US06 asks for more than P1: the model says so"),
+    (r"fmi[23]DoStep: RegenBlend: drive_demand = .* beyond the machine's limit P1",
+     "the same message as fmusim prints it"),
+    (r"^\d+ warnings$", "OMSimulator's count of those messages"),
+    (r"^summary: FMU \d+, checker 0 warnings, 0 errors$", "fmuCheck's count of them"),
+]
+
+
+@pytest.fixture(scope="module")
+def us06_system(tmp_path_factory):
+    """The default system FMUs packed by `regenblend system --schedule us06.csv`: the US06
+    as the user's own schedule, for the engines that cannot set `schedule`."""
+    out = tmp_path_factory.mktemp("us06")
+    with zipfile.ZipFile(archive(SYSTEM["fmi2"])) as z:
+        (out / "us06.csv").write_bytes(z.read("resources/vehicle/schedules/us06.csv"))
+    car = subprocess.run([str(CLI), "params"], capture_output=True, text=True, check=True)
+    (out / "car.toml").write_text(car.stdout)
+    cmd = [str(CLI), "--params", str(out / "car.toml"), "system", "--schedule",
+           str(out / "us06.csv"), "--out", str(out / "fmus")]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    return {"fmi2": out / "fmus" / "RegenBlendSystem.fmu",
+            "fmi3": out / "fmus" / "RegenBlendSystem-fmi3.fmu"}
+
+
+def test_the_closed_loop_starts_at_warning_status_ok():
+    for standard, fmu in SYSTEM.items():
+        md = read_model_description(str(archive(fmu)))
+        v = next(v for v in md.modelVariables if v.name == "warning_status")
+        items = [i.name for i in v.declaredType.items]
+        assert items[int(v.start) - 1] == "ok", standard
+
+
+@pytest.mark.parametrize("tool,standard", [
+    ("fmuCheck", "fmi2"), ("fmusim", "fmi2"), ("fmusim", "fmi3"), ("OMSimulator", "fmi2"),
+    ("OMSimulator", "fmi3"), ("libcosim", "fmi2"), ("Ecos", "fmi2"), ("Ecos", "fmi3")])
+def test_every_tool_runs_the_us06_to_its_end_beyond_p1(tool, standard, us06_system, tmp_path):
+    """The US06 asks for more than P1 some 50 times. With the system's warning_status = ok
+    each episode is logged and the DoStep returns OK, so every tool runs the 600 s and gives
+    FMPy's Wh/mile to 1e-9, which is the built-in US06's (schedule = us06)."""
+    if tool in ("fmuCheck", "fmusim", "OMSimulator"):
+        I.require_importers()
+    elif tool == "libcosim":
+        E.import_libcosim()
+    else:
+        E.import_ecos()
+    fmu = us06_system[standard]
+    fmpy = run(fmu, None, CLOSED, stop=600.0)["consumption"]
+    builtin = run(archive(SYSTEM[standard]), SCHEDULES["us06"], CLOSED)["consumption"]
+    assert fmpy == pytest.approx(builtin, rel=TOLERANCE)
+    problems, t, consumption, log = tool_run(tool, standard, fmu, 600.0, tmp_path)
+    assert I._unaccepted(problems, BEYOND_P1) == [], log[-3000:]
+    if tool != "Ecos":  # Ecos logs no message of the FMU's
+        assert re.search(BEYOND_P1[1][0], log), log[-3000:]
+    assert t == pytest.approx(600.0, abs=1e-6), f"{tool} stopped at {t} s"
+    assert consumption == pytest.approx(fmpy, rel=TOLERANCE), (tool, consumption, fmpy)
+
+
+@pytest.mark.parametrize("standard", list(SYSTEM))
+@pytest.mark.parametrize("tool", ["fmusim", "OMSimulator"])
+def test_with_warning_status_warning_fmusim_and_omsimulator_stop_at_the_first(
+        tool, standard, us06_system, tmp_path):
+    """Why the closed loop starts at ok, pinned: fmusim (fmusim_fmi2_cs.c, fmusim_fmi3_cs.c:
+    CALL stops at any status above OK) and OMSimulator (ComponentFMUCS.cpp and
+    ComponentFMU3CS.cpp, stepUntil: `else if (status != fmi2OK) return logError_FMUCall`)
+    stop at the first DoStep that returns Warning, t = 11.9 s on the US06."""
+    I.require_importers()
+    fmu = us06_system[standard]
+    if tool == "fmusim":
+        status, log = I.fmusim(fmu, tmp_path / "out.csv", "cs", 600.0, STEP_S,
+                               extra=["--start-value", "warning_status", "1"])
+    else:
+        script = tmp_path / "run.lua"
+        script.write_text(OMS_US06_LUA.format(fmu=fmu, result=tmp_path / "out.csv"))
+        status, log = I.omsimulator([script], cwd=tmp_path)
+    # The FMU's own time where it stopped (OMSimulator writes a last row at its stop time
+    # with the FMU's values, its `time` among them).
+    t = I.read_csv(tmp_path / "out.csv", "m.root.sys.")["time"][-1]
+    assert re.search(BEYOND_P1[1][0], log), log[-3000:]
+    assert abs(t - 11.9) < 0.15, (tool, t, log[-2000:])
+    if tool == "OMSimulator":
+        assert re.search(r"^error:.*fmi[23]_doStep failed", log, re.M), log[-2000:]
+    else:
+        assert status != 0, log[-2000:]
+
+
+OMS_US06_LUA = """oms_setTempDirectory("./tmp")
+oms_newModel("m")
+oms_addSystem("m.root", oms_system_wc)
+oms_addSubModel("m.root.sys", "{fmu}")
+oms_setInteger("m.root.sys.warning_status", 1)
+oms_setResultFile("m", "{result}")
+oms_setStopTime("m", 600)
+oms_setFixedStepSize("m.root", 0.1)
+oms_instantiate("m")
+oms_initialize("m")
+oms_simulate("m")
+oms_terminate("m")
+oms_delete("m")
+"""
 
 
 # ---------------------------------------------------------------- the user's own schedule
