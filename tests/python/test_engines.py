@@ -266,7 +266,7 @@ def test_ecos_drops_every_enumeration_variable(ecos, standard):
     assert status == 0, log
     dropped = ECOS_DROPS.findall(log)
     if standard == "fmi3":
-        assert sorted(dropped) == sorted(enumerations(fmu)) and len(dropped) == 12, log
+        assert sorted(dropped) == sorted(enumerations(fmu)) and len(dropped) == 13, log
         assert "Variable named 'machine.region' is of unsupported type, skipping." in log
     else:
         assert dropped == [], log
@@ -431,9 +431,10 @@ def test_each_engine_logs_the_enumerations_of_the_sets_it_cannot_set(engine, req
     parameters (ssv:Integer) are each a logged warning and the rest is applied: libcosim,
     ssp_loader.cpp:45-66, for every set of each component, the variant's schedule among them
     (libcosim builds every set, applies the first); Ecos, model_instance.cpp:25-35, for the
-    set `init` names (the car's, so not the schedule)."""
+    set `init` names (the car's, so neither the schedule nor RegenBlend's warning_status,
+    which each SSD binds inline)."""
     request.getfixturevalue(engine)
-    regenblend = enumeration_parameters(REGENBLEND["fmi2"])
+    regenblend = enumeration_parameters(REGENBLEND["fmi2"]) - {"warning_status"}
     vehicle = enumeration_parameters(VEHICLE) - {"schedule"}
     assert "strategy" in regenblend and len(vehicle) == 2, (regenblend, vehicle)
     ssp = str(archive(SSP))
@@ -442,7 +443,8 @@ def test_each_engine_logs_the_enumerations_of_the_sets_it_cannot_set(engine, req
         unset = set(LIBCOSIM_UNSET.findall(log))
         assert unset == ({(PARAMETER_SET, "RegenBlend", v) for v in regenblend}
                          | {(PARAMETER_SET, "Vehicle", v) for v in vehicle}
-                         | {("udds", "Vehicle", "schedule")}), log
+                         | {("udds", "Vehicle", "schedule")}
+                         | {("warning_status", "RegenBlend", "warning_status")}), log
     else:
         status, log = E.run_child(ECOS_SETS.format(ssp=ssp, name=PARAMETER_SET))
         unset = set(ECOS_UNSET.findall(log))
