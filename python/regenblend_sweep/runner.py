@@ -38,6 +38,9 @@ class FmuRunner:
         inst.set("strategy", strategy_item)
         inst.set("schedule", schedule_item)
         inst.set("mode", "open_loop")
+        # This host reads the status: `range_warnings` is 1 for a run that left the model's
+        # range (beyond P1, say; the system FMU's own start is ok, for hosts that stop).
+        inst.set("warning_status", "warning")
         inst.initialize(0.0)
         status = inst.do_step(inst.handle, 0.0, float(duration_s), 1)
         if status > WARNING:

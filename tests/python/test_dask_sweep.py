@@ -67,6 +67,11 @@ def test_two_workers_give_the_numbers_of_regenblend_sweep(client, tmp_path):
     assert result.workers == 2 and result.runs == len(sets) * 25
     assert list(result.table["set"].unique()) == list(range(len(sets)))
     assert_matches(result.table, rust_sweep(tmp_path, GEARS, RESISTANCES))
+    # A run warns (the DoStep's fmi2Warning) exactly when the machine left its range, which
+    # here is P1 (no overspeed below 43 m/s): when drive energy went unmet. The US06 does.
+    t = result.table
+    assert (t["range_warnings"] == (t["unmet_drive_energy_j"] > 0)).all()
+    assert (t["range_warnings"][t["schedule"] == "us06"] == 1).any()
     print(f"dask: {result.runs_per_second:.1f} runs/s on {result.workers} workers")
 
 
