@@ -82,8 +82,10 @@ def main():
         with contextlib.redirect_stdout(io.StringIO()):  # US06: its warnings beyond P1
             converged = openloop.run_regenblend(fmu, fine)
         for step in steps:
-            # The FMUs' warnings (RegenBlend beyond P1 on the US06) are counted, not printed.
-            with Master(args.ssp, f"{schedule}.ssd") as m, \
+            # The FMUs' warnings (RegenBlend beyond P1 on the US06) are counted, not printed:
+            # as statuses, so RegenBlend returns them (the SSP binds warning_status = ok).
+            with Master(args.ssp, f"{schedule}.ssd",
+                        {"RegenBlend.warning_status": "warning"}) as m, \
                     contextlib.redirect_stdout(io.StringIO()):
                 run = m.run(step_size=step, record=RECORD)
                 warnings = m.warnings["RegenBlend"]
