@@ -143,7 +143,7 @@ pub static VARIABLES: &[Variable<RegenBlend>] = &[
     enum_parameter!(1044, "motoring_limit", Fixed, MOTORING_LIMIT, motoring_limit, "Behaviour when the drive demand exceeds P1"),
     enum_parameter!(1045, "strategy_iv_reading", Fixed, STRATEGY_IV_READING, strategy_iv_reading, "Which reading of strategy IV applies"),
     enum_parameter!(1046, "soc_policy", Fixed, SOC_POLICY, soc_policy, "What a step does when battery.soc would leave [0, 1]: hold it at the bound with a Warning status, or refuse the step (Discard)"),
-    enum_parameter!(1047, "warning_status", Tunable, WARNING_STATUS, warning_status, "The status a call returns when it reports leaving the model's range: Warning, or OK for hosts that take any Warning as a failure (OMSimulator); the message is logged under logStatusWarning either way"),
+    enum_parameter!(1047, "warning_status", Tunable, WARNING_STATUS, warning_status, "The status a call returns when it reports leaving the model's range: Warning, or OK for hosts that take any Warning as a failure (fmusim, OMSimulator); the message is logged under logStatusWarning either way"),
     // ---- parameters: rear axle (seed 001)
     enum_parameter!(1050, "braked_axle", Fixed, BRAKED_AXLE, braked_axle, "Which wheels the machine brakes: all, or the rear axle with the seed 001 optimiser"),
     enum_parameter!(1051, "friction_mode", Fixed, FRICTION_MODE, friction_mode, "With the rear axle: friction blended by wire, or a fixed share beta of the demand"),

@@ -37,10 +37,11 @@ crate::items! {
         /// continue. Default: a host that checks statuses sees it.
         #[default]
         Warning = "warning", "Warning: the standard's status for a problem after which the computation continues",
-        /// OK, for hosts that take any Warning as a failure: OMSimulator drops the values
-        /// of a get and stops the simulation at a step that returns one (docs/simulators.md).
+        /// OK, for hosts that take any Warning as a failure: fmusim stops at one, and
+        /// OMSimulator drops the values of a get and stops the simulation at a step that
+        /// returns one (docs/simulators.md).
         Ok = "ok",
-            "OK, for hosts that take any Warning as a failure (OMSimulator drops a get's values and stops at a step's); the message is still logged",
+            "OK, for hosts that take any Warning as a failure (fmusim stops at one; OMSimulator drops a get's values and stops at a step's); the message is still logged",
     }
 }
 

@@ -151,5 +151,5 @@ pub static VARIABLES: &[Variable<System>] = &[
     shared!(vehicle.gear_ratio),
     shared!(vehicle.gear_efficiency),
     shared!(options.gear_loss_when_braking),
-    fmi_layer::enum_parameter!(System; 1047, "warning_status", fmi_layer::Variability::Tunable, WARNING_STATUS, "regenblend.warning_status", "The status a call returns when it reports leaving the model's range: Warning, or OK for hosts that take any Warning as a failure (OMSimulator); the message is logged under logStatusWarning either way", regenblend::items::Items::value, <_ as regenblend::items::Items>::ALL, regenblend.params.warning_status),
+    fmi_layer::enum_parameter!(System; 1047, "warning_status", fmi_layer::Variability::Tunable, WARNING_STATUS, "regenblend.warning_status", "The status a call returns when it reports leaving the model's range: Warning, or OK for hosts that take any Warning as a failure (fmusim, OMSimulator); the message is logged under logStatusWarning either way", regenblend::items::Items::value, <_ as regenblend::items::Items>::ALL, regenblend.params.warning_status),
 ];
