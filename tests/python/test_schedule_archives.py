@@ -16,7 +16,7 @@ from fmpy import read_model_description
 import engines as E
 import importers as I
 from conftest import ROOT
-from test_omsimulator_ssp import assert_equal_to_master, omsimulator_run
+from test_omsimulator_ssp import BEYOND_P1, assert_equal_to_master, omsimulator_run
 
 sys.path.insert(0, str(ROOT / "python"))
 from regenblend_fmu import wh_per_mile  # noqa: E402
@@ -97,12 +97,15 @@ def test_libcosim_and_ecos_run_each_schedule_as_shipped(schedule):
     assert a == pytest.approx(b, rel=1e-5)
 
 
-@pytest.mark.parametrize("schedule", ["udds", "nycc"])
+@pytest.mark.parametrize("schedule", ["udds", "nycc", "us06"])
 def test_omsimulator_runs_each_archive_as_the_master(schedule, tmp_path):
+    """The US06 beyond P1 too: its SSD binds RegenBlend's warning_status = ok, so
+    OMSimulator keeps every value (test_omsimulator_ssp.py)."""
     I.require_importers()
     ssp = archive(schedule)
     status, log, columns = omsimulator_run(ssp, "SystemStructure.ssd", tmp_path)
-    assert I.omsimulator_problems(status, log) == [], log[-3000:]
+    accepted = BEYOND_P1 if schedule == "us06" else ()
+    assert I.omsimulator_problems(status, log, accepted) == [], log[-3000:]
     # The master's as the variant of RegenBlendVehicle.ssp is (test_omsimulator_ssp.py: 1e-6,
     # the NYCC's stop and go included).
     assert_equal_to_master(columns, ssp, "SystemStructure.ssd", f"{schedule} archive")
