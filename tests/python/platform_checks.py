@@ -10,6 +10,7 @@ import pathlib
 import re
 import shutil
 import subprocess
+import sys
 import zipfile
 
 import pytest
@@ -90,6 +91,23 @@ def unzipped_dist_archive(archive, folder):
     with zipfile.ZipFile(archive) as z:
         z.extractall(folder)
     return folder
+
+
+def assert_repacks_to_the_same_bytes(archive, tmp_path):
+    """scripts/pack_fmu.py's rules make an archive's bytes a function of its files alone:
+    `archive`'s contents repacked are `archive` to the byte, its entries sorted, dated
+    1980-01-01, deflated, binaries 0755 and the rest 0644."""
+    contents = unzipped_dist_archive(archive, tmp_path / "contents")
+    out = tmp_path / "again.fmu"
+    run([sys.executable, PACK, "pack", contents, out])
+    assert out.read_bytes() == archive.read_bytes()
+    with zipfile.ZipFile(archive) as z:
+        infos = z.infolist()
+    assert [i.filename for i in infos] == sorted(i.filename for i in infos)
+    for i in infos:
+        assert i.date_time == (1980, 1, 1, 0, 0, 0) and i.compress_type == zipfile.ZIP_DEFLATED
+        mode = 0o755 if i.filename.startswith("binaries/") else 0o644
+        assert (i.external_attr >> 16) & 0o777 == mode, i.filename
 
 
 def beyond_development_archive(archive, dev):

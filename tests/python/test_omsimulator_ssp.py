@@ -152,14 +152,15 @@ def test_with_warning_status_warning_omsimulator_drops_the_warned_values(tmp_pat
     getReal: `if (fmi2OK != fmi2_getReal(...)) return oms_status_error`), so at exactly the
     warned steps the vehicle is passed the previous torque, and the US06 ends 0.2-1 % high."""
     ssp = tmp_path / "warning.ssp"
-    with zipfile.ZipFile(ssp_of("development")) as z, zipfile.ZipFile(ssp, "w") as w:
-        for item in z.infolist():
-            data = z.read(item.filename)
-            if item.filename == "us06.ssd":
-                data, n = re.subn(rb'(name="warning_status" description="WarningStatus: )ok'
-                                  rb'(">\s*<ssv:Integer value=")2"', rb'\1warning\g<2>1"', data)
-                assert n == 1, "the SSD binds warning_status inline"
-            w.writestr(item, data)
+
+    def warning(name, data):
+        if name != "us06.ssd":
+            return data
+        data, n = re.subn(rb'(name="warning_status" description="WarningStatus: )ok'
+                          rb'(">\s*<ssv:Integer value=")2"', rb'\1warning\g<2>1"', data)
+        assert n == 1, "the SSD binds warning_status inline"
+        return data
+    copied_ssp(ssp_of("development"), ssp, warning)
     status, log, columns = omsimulator_run(ssp, "us06.ssd", tmp_path)
     assert I.omsimulator_problems(status, log, BEYOND_P1) == [], log[-3000:]
     warned = sorted({round(float(t), 1) for t in re.findall(
@@ -179,18 +180,24 @@ def test_with_warning_status_warning_omsimulator_drops_the_warned_values(tmp_pat
 SSVS = {"resources/RegenBlend.ssv": "RegenBlend", "resources/Vehicle.ssv": "Vehicle"}
 
 
+def copied_ssp(ssp, out, transform):
+    """A copy of `ssp` at `out` whose every file is `transform(name, bytes)`."""
+    with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(out, "w") as w:
+        for item in z.infolist():
+            w.writestr(item, transform(item.filename, z.read(item.filename)))
+    return out
+
+
 def edited_ssp(ssp, out, edit):
     """A copy of `ssp` whose components' parameter sets are each `edit(component, ssv
     root)`."""
-    with zipfile.ZipFile(ssp) as z, zipfile.ZipFile(out, "w") as w:
-        for item in z.infolist():
-            data = z.read(item.filename)
-            if item.filename in SSVS:
-                root = etree.fromstring(data)
-                edit(SSVS[item.filename], root)
-                data = etree.tostring(root, xml_declaration=True, encoding="UTF-8")
-            w.writestr(item, data)
-    return out
+    def transform(name, data):
+        if name not in SSVS:
+            return data
+        root = etree.fromstring(data)
+        edit(SSVS[name], root)
+        return etree.tostring(root, xml_declaration=True, encoding="UTF-8")
+    return copied_ssp(ssp, out, transform)
 
 
 def parameters(component, root):

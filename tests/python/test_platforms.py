@@ -33,7 +33,8 @@ import pytest
 
 from conftest import CLI, FMU, ROOT
 from macho import slices
-from platform_checks import (C_FLAGS, GLIBC_LIBRARIES, PACK, SYSTEM_DLLS, above_floor,
+from platform_checks import (C_FLAGS, GLIBC_LIBRARIES, SYSTEM_DLLS, above_floor,
+                             assert_repacks_to_the_same_bytes,
                              beyond_development_archive, elf_machine, elf_needed,
                              expected_exports, glibc_needs, linux_exports, pe_tables, run,
                              section_names, tool, unzipped_dist_archive, windows_path)
@@ -90,17 +91,7 @@ def test_aarch64_archive_is_the_development_archive_plus_the_aarch64_library(dis
 @pytest.mark.parametrize("archive", [DIST, DIST_AARCH64, DIST3], ids=lambda p: p.name)
 def test_repacking_the_contents_gives_the_same_bytes(archive, tmp_path):
     # scripts/pack_fmu.py's rules make the bytes a function of the files alone.
-    contents = unzipped_dist_archive(archive, tmp_path / "contents")
-    out = tmp_path / "again.fmu"
-    run([sys.executable, PACK, "pack", contents, out])
-    assert out.read_bytes() == archive.read_bytes()
-    with zipfile.ZipFile(archive) as z:
-        infos = z.infolist()
-    assert [i.filename for i in infos] == sorted(i.filename for i in infos)
-    for i in infos:
-        assert i.date_time == (1980, 1, 1, 0, 0, 0) and i.compress_type == zipfile.ZIP_DEFLATED
-        mode = 0o755 if i.filename.startswith("binaries/") else 0o644
-        assert (i.external_attr >> 16) & 0o777 == mode, i.filename
+    assert_repacks_to_the_same_bytes(archive, tmp_path)
 
 
 def test_cross_builds_kept_out_the_nested_packing_build():

@@ -24,7 +24,6 @@ RegenBlend's does.
   platforms), which equals the FMI 2.0 figure."""
 
 import struct
-import sys
 import zipfile
 
 import pytest
@@ -35,7 +34,8 @@ import test_platforms_macos as macos
 from conftest import ROOT
 from macho import (EXPORT_WEAK_DEFINITION, MH_DYLDLINK, MH_DYLIB, MH_FORCE_FLAT, MH_TWOLEVEL,
                    slices, verify_code_signature)
-from platform_checks import (C_FLAGS, GLIBC_LIBRARIES, PACK, SYSTEM_DLLS, above_floor,
+from platform_checks import (C_FLAGS, GLIBC_LIBRARIES, SYSTEM_DLLS, above_floor,
+                             assert_repacks_to_the_same_bytes,
                              beyond_development_archive, elf_machine, elf_needed,
                              expected_exports, glibc_needs, linux_exports, pe_tables, run,
                              section_names, tool, unzipped_dist_archive, windows_path)
@@ -112,17 +112,7 @@ def test_fmi3_archive_holds_the_fmi2_archives_libraries(system3):
 
 @pytest.mark.parametrize("archive", list(BEYOND), ids=lambda p: p.name)
 def test_repacking_the_contents_gives_the_same_bytes(archive, tmp_path):
-    contents = unzipped_dist_archive(archive, tmp_path / "contents")
-    out = tmp_path / "again.fmu"
-    run([sys.executable, PACK, "pack", contents, out])
-    assert out.read_bytes() == archive.read_bytes()
-    with zipfile.ZipFile(archive) as z:
-        infos = z.infolist()
-    assert [i.filename for i in infos] == sorted(i.filename for i in infos)
-    for i in infos:
-        assert i.date_time == (1980, 1, 1, 0, 0, 0) and i.compress_type == zipfile.ZIP_DEFLATED
-        mode = 0o755 if i.filename.startswith("binaries/") else 0o644
-        assert (i.external_attr >> 16) & 0o777 == mode, i.filename
+    assert_repacks_to_the_same_bytes(archive, tmp_path)
 
 
 # ---------------------------------------------------------------- Linux and Windows

@@ -228,6 +228,21 @@ def engine_result(status, log, accepted):
     return I._unaccepted(bad, accepted), float(t), float(consumption)
 
 
+# Every tool and the standards it runs (fmuCheck and libcosim have no FMI 3.0).
+TOOLS = [("fmuCheck", "fmi2"), ("fmusim", "fmi2"), ("fmusim", "fmi3"), ("OMSimulator", "fmi2"),
+         ("OMSimulator", "fmi3"), ("libcosim", "fmi2"), ("Ecos", "fmi2"), ("Ecos", "fmi3")]
+
+
+def require(tool):
+    """Skips or fails as the suites do when `tool` is not installed."""
+    if tool in ("fmuCheck", "fmusim", "OMSimulator"):
+        I.require_importers()
+    elif tool == "libcosim":
+        E.import_libcosim()
+    else:
+        E.import_ecos()
+
+
 def tool_run(tool, standard, fmu, stop, tmp):
     """`tool` on `fmu` at 0.1 s from 0 to `stop` (the start values): (problems, the time it
     reached, Wh/mile there)."""
@@ -260,17 +275,10 @@ def tool_run(tool, standard, fmu, stop, tmp):
     return problems, float(columns["time"][-1]), float(columns["consumption"][-1]), log
 
 
-@pytest.mark.parametrize("tool,standard", [
-    ("fmuCheck", "fmi2"), ("fmusim", "fmi2"), ("fmusim", "fmi3"), ("OMSimulator", "fmi2"),
-    ("OMSimulator", "fmi3"), ("libcosim", "fmi2"), ("Ecos", "fmi2"), ("Ecos", "fmi3")])
+@pytest.mark.parametrize("tool,standard", TOOLS)
 def test_every_tool_runs_the_closed_loop_cleanly_with_fmpys_figure(tool, standard, tmp_path):
     """OMSimulator writes 12 significant digits: within 1e-9 all the same."""
-    if tool in ("fmuCheck", "fmusim", "OMSimulator"):
-        I.require_importers()
-    elif tool == "libcosim":
-        E.import_libcosim()
-    else:
-        E.import_ecos()
+    require(tool)
     fmu = archive(SYSTEM[standard])
     stop = duration(fmu, "udds")
     fmpy = run(fmu, None, CLOSED, stop=stop)["consumption"]
@@ -286,10 +294,8 @@ def test_every_tool_runs_the_closed_loop_cleanly_with_fmpys_figure(tool, standar
 # The system's messages beyond P1 on the US06, as each tool logs them: the model says it
 # leaves its range (the statuses OK: warning_status starts at ok, see below).
 BEYOND_P1 = [
-    (r"logStatusWarning\]? ?:? ?fmi[23]DoStep: RegenBlend: drive_demand = .* beyond the "
-     r"machine's limit P1", "the US06 asks for more than P1: the model says so"),
     (r"fmi[23]DoStep: RegenBlend: drive_demand = .* beyond the machine's limit P1",
-     "the same message as fmusim prints it"),
+     "the US06 asks for more than P1: the model says so"),
     (r"^\d+ warnings$", "OMSimulator's count of those messages"),
     (r"^summary: FMU \d+, checker 0 warnings, 0 errors$", "fmuCheck's count of them"),
 ]
@@ -320,19 +326,12 @@ def test_the_closed_loop_starts_at_warning_status_ok():
         assert items[int(v.start) - 1] == "ok", standard
 
 
-@pytest.mark.parametrize("tool,standard", [
-    ("fmuCheck", "fmi2"), ("fmusim", "fmi2"), ("fmusim", "fmi3"), ("OMSimulator", "fmi2"),
-    ("OMSimulator", "fmi3"), ("libcosim", "fmi2"), ("Ecos", "fmi2"), ("Ecos", "fmi3")])
+@pytest.mark.parametrize("tool,standard", TOOLS)
 def test_every_tool_runs_the_us06_to_its_end_beyond_p1(tool, standard, us06_system, tmp_path):
     """The US06 asks for more than P1 some 50 times. With the system's warning_status = ok
     each episode is logged and the DoStep returns OK, so every tool runs the 600 s and gives
     FMPy's Wh/mile to 1e-9, which is the built-in US06's (schedule = us06)."""
-    if tool in ("fmuCheck", "fmusim", "OMSimulator"):
-        I.require_importers()
-    elif tool == "libcosim":
-        E.import_libcosim()
-    else:
-        E.import_ecos()
+    require(tool)
     fmu = us06_system[standard]
     fmpy = run(fmu, None, CLOSED, stop=600.0)["consumption"]
     builtin = run(archive(SYSTEM[standard]), SCHEDULES["us06"], CLOSED)["consumption"]
@@ -340,7 +339,7 @@ def test_every_tool_runs_the_us06_to_its_end_beyond_p1(tool, standard, us06_syst
     problems, t, consumption, log = tool_run(tool, standard, fmu, 600.0, tmp_path)
     assert I._unaccepted(problems, BEYOND_P1) == [], log[-3000:]
     if tool != "Ecos":  # Ecos logs no message of the FMU's
-        assert re.search(BEYOND_P1[1][0], log), log[-3000:]
+        assert re.search(BEYOND_P1[0][0], log), log[-3000:]
     assert t == pytest.approx(600.0, abs=1e-6), f"{tool} stopped at {t} s"
     assert consumption == pytest.approx(fmpy, rel=TOLERANCE), (tool, consumption, fmpy)
 
@@ -365,7 +364,7 @@ def test_with_warning_status_warning_fmusim_and_omsimulator_stop_at_the_first(
     # The FMU's own time where it stopped (OMSimulator writes a last row at its stop time
     # with the FMU's values, its `time` among them).
     t = I.read_csv(tmp_path / "out.csv", "m.root.sys.")["time"][-1]
-    assert re.search(BEYOND_P1[1][0], log), log[-3000:]
+    assert re.search(BEYOND_P1[0][0], log), log[-3000:]
     assert abs(t - 11.9) < 0.15, (tool, t, log[-2000:])
     if tool == "OMSimulator":
         assert re.search(r"^error:.*fmi[23]_doStep failed", log, re.M), log[-2000:]
